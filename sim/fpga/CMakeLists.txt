@@ -6,14 +6,20 @@ set(BUNNYSIM_FPGA_SOURCES
   sync_extractor.cc
   luma_subsampler.cc
   blob_tracker.cc
-  vergence_correlator.cc)
+  vergence_correlator.cc
+  burst_timing.cc
+  fpga_resources.cc
+  dma_port.cc
+  video_pipeline.cc)
 set(BUNNYSIM_FPGA_TESTS
   camera_stream_test.cc
   sync_extractor_test.cc
   luma_subsampler_test.cc
   blob_tracker_test.cc
   golden_trace_test.cc
-  vergence_correlator_test.cc)
+  vergence_correlator_test.cc
+  burst_timing_test.cc
+  video_pipeline_test.cc)
 
 # The gaze stabiliser and the PWM generator (written alongside; built when present). Their
 # tests are a separate executable; gaze_titch44_test drives the Titch44 model (actuators).
@@ -30,7 +36,8 @@ foreach(test gaze_stabiliser_test pwm_generator_test gaze_titch44_test)
 endforeach()
 
 add_library(bunnysim_fpga ${BUNNYSIM_FPGA_SOURCES})
-target_link_libraries(bunnysim_fpga PUBLIC bunnysim_core bunnysim_sensors Eigen3::Eigen)
+target_link_libraries(bunnysim_fpga PUBLIC bunnysim_core bunnysim_sensors Eigen3::Eigen
+  nlohmann_json::nlohmann_json)
 bunnysim_target_defaults(bunnysim_fpga)
 
 if(BUNNYSIM_BUILD_TESTS)
