@@ -1,6 +1,19 @@
 # controllers/: the robot's own software. It sees only the robot's interfaces (here the Dynamixel
-# bus master), never physics or rendering (DESIGN.md §1).
-add_library(bunnysim_controllers stand/standing_controller.cc)
+# bus master) and the robot description (sim/model, read-only), never physics or rendering
+# (DESIGN.md §1).
+add_library(bunnysim_controllers
+  stand/standing_controller.cc
+  gait/body_mass.cc
+  gait/leg_kinematics.cc
+  gait/walk_pattern.cc
+  gait/zmp_preview.cc)
 target_include_directories(bunnysim_controllers PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(bunnysim_controllers PUBLIC bunnysim_core bunnysim_bus)
+target_link_libraries(bunnysim_controllers PUBLIC bunnysim_core bunnysim_bus bunnysim_model
+                                                  Eigen3::Eigen)
 bunnysim_target_defaults(bunnysim_controllers)
+
+if(BUNNYSIM_BUILD_TESTS)
+  bunnysim_add_test(gait_test
+    SOURCES gait/leg_kinematics_test.cc gait/zmp_preview_test.cc gait/walk_pattern_test.cc
+    LIBS bunnysim_controllers)
+endif()
