@@ -13,3 +13,8 @@ add_executable(bench_cameras bench_cameras.cc)
 target_link_libraries(bench_cameras PRIVATE bunnysim_scene benchmark::benchmark)
 target_compile_definitions(bench_cameras PRIVATE BUNNYSIM_SOURCE_DIR="${BUNNYSIM_SOURCE_DIR}")
 bunnysim_target_defaults(bench_cameras)
+
+add_executable(bench_fpga bench_fpga.cc)
+target_link_libraries(bench_fpga PRIVATE bunnysim_scene benchmark::benchmark)
+target_compile_definitions(bench_fpga PRIVATE BUNNYSIM_SOURCE_DIR="${BUNNYSIM_SOURCE_DIR}")
+bunnysim_target_defaults(bench_fpga)

@@ -195,6 +195,12 @@ world:
       rgba: [0.75, 0.08, 0.06]
       collides: false
 
+# The gaze stabiliser is off: the robot is carried, and the trolley's start and stop would tilt
+# the eyes (the accelerometer cannot tell acceleration from tilt, docs/vor.md), which this
+# straight-line camera path must not have.
+vor:
+  enabled: false
+
 record:
   trajectories: true
   link_pose_rate_hz: 100

@@ -208,6 +208,11 @@ world:
       rgba: [0.85, 0.80, 0.75]
       collides: false
 
+# The gaze stabiliser is off: the eyes hold their verged pose for the dataset (with it on they
+# would follow the skull's small sway while standing, docs/vor.md).
+vor:
+  enabled: false
+
 record:
   trajectories: true
   link_pose_rate_hz: 100

@@ -248,12 +248,14 @@ TEST(CameraTest, RollingShutterSkewsAVerticalEdgeByTheLineTiming) {
                               std::string("cameras.shutter=") + (rolling ? "rolling" : "global"),
                               "world.objects=[{name: pole, type: box, position_m: [3, 0.0, 0.5], "
                               "size_m: [0.05, 0.05, 12], collides: false, rgba: [1, 0, 1]}]"}));
-    // Command the left eye's pan servo far away, so that it slews at its limit.
+    // Command the left eye's pan servo far away through the FPGA's PWM (effective at the 20 ms
+    // frame start), so that it slews at its limit.
     const int pan = built->model.movable_index(built->model.find_joint("l_eye_pan"));
     auto* servo =
         dynamic_cast<Titch44Servo*>(built->actuators[static_cast<std::size_t>(pan)].get());
     ASSERT_NE(servo, nullptr);
-    servo->set_pulse_width_us(servo->parameters().pulse_at_max_angle_us);
+    ASSERT_NE(built->gaze, nullptr);
+    built->gaze->write_pwm_us(pwm_channel::kLeftEyePan, servo->parameters().pulse_at_max_angle_us);
     std::vector<std::array<double, 4>> columns;
     std::vector<double> speeds;
     built->cameras->add_sink([&](const StereoFrame& f) {
@@ -308,7 +310,8 @@ TEST(CameraTest, ExposureTimeSmearsAMovingEdgeByTheDistanceItTravels) {
     auto* servo =
         dynamic_cast<Titch44Servo*>(built->actuators[static_cast<std::size_t>(pan)].get());
     ASSERT_NE(servo, nullptr);
-    servo->set_pulse_width_us(servo->parameters().pulse_at_max_angle_us);  // +90°: slew
+    ASSERT_NE(built->gaze, nullptr);  // +90°: slew (through the FPGA's PWM, from 20 ms)
+    built->gaze->write_pwm_us(pwm_channel::kLeftEyePan, servo->parameters().pulse_at_max_angle_us);
     std::vector<int> frame_widths;
     std::vector<double> speeds;
     built->cameras->add_sink([&](const StereoFrame& f) {

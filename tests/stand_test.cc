@@ -3,12 +3,12 @@
 
 #include <cmath>
 
+#include "sim/actuators/ax12_servo.h"
 #include "sim/bus/ax12_firmware.h"
 #include "sim/record/trajectory_recorder.h"
-#include "sim/actuators/ax12_servo.h"
 #include "sim/scene/scene_builder.h"
-#include "sim/scene/servo_bank.h"
 #include "sim/scene/scene_loader.h"
+#include "sim/scene/servo_bank.h"
 
 namespace bunnysim {
 namespace {
@@ -75,8 +75,8 @@ TEST(StandTest, LimpRobotCollapsesWithoutDivergingOnQuickStepAtHalfAMillisecond)
 // One battery feeds all servos: each servo's voltage is the source voltage less the drop of the
 // whole bank's current in the source resistance (Ohm's law; the others' share lags one step).
 TEST(StandTest, ServosShareOneBatteryThroughItsSourceResistance) {
-  auto built = build_scene(load_scene(
-      "scenes/stand.yaml", {"duration_s=1", "robot.supply_resistance_ohm=5"}));
+  auto built = build_scene(
+      load_scene("scenes/stand.yaml", {"duration_s=1", "robot.supply_resistance_ohm=5"}));
   built->sim->run_until(ticks_from_seconds(0.5));
   const auto* bank = dynamic_cast<const ServoBank*>(built->sim->find("servo_bank"));
   ASSERT_NE(bank, nullptr);
@@ -88,7 +88,10 @@ TEST(StandTest, ServosShareOneBatteryThroughItsSourceResistance) {
     const auto* servo = dynamic_cast<const Ax12Servo*>(actuator.get());
     if (servo == nullptr) continue;
     ++servos;
-    EXPECT_NEAR(servo->servo_voltage_V(), expected_V, 0.2 * 5.0 * total_A);
+    // The voltages use the other servos' currents of the last step, the total is this step's:
+    // they differ by the step-to-step change of the holding current (about 20 %, a little more
+    // while the FPGA's PWM takes the eye servos over).
+    EXPECT_NEAR(servo->servo_voltage_V(), expected_V, 0.3 * 5.0 * total_A);
   }
   EXPECT_EQ(servos, 20);
 }
@@ -97,8 +100,8 @@ TEST(StandTest, ServosShareOneBatteryThroughItsSourceResistance) {
 // gravity in its own frame: R_WSᵀ·(0, 0, g) from the ground-truth head pose, to within the
 // standing jitter (its first-order 17 Hz filter has long settled by 1 s).
 TEST(StandTest, SkullAccelerometerReadsTheHeadsTiltWhileStanding) {
-  auto built = build_scene(load_scene(
-      "scenes/stand.yaml", {"duration_s=2", "robot.joints_deg={neck_pitch: 25}"}));
+  auto built = build_scene(
+      load_scene("scenes/stand.yaml", {"duration_s=2", "robot.joints_deg={neck_pitch: 25}"}));
   ASSERT_NE(built->accelerometer, nullptr);
   built->sim->run_until(ticks_from_seconds(1.5));
   const Eigen::Vector3d expected_g =
@@ -153,7 +156,9 @@ TEST(StandTest, ExactSolverHoldsEveryJointStill) {
 // noise to the bounds docs/physics.md states: under 0.05 rad/s RMS (2.9°/s) on the eye joints,
 // under 0.3 rad/s RMS on every other joint.
 TEST(StandTest, QuickStepJitterStaysWithinTheDocumentedBounds) {
-  auto built = build_scene(load_scene("scenes/stand.yaml"));
+  // The eyes on their fixed pulses (VOR off): with it on they follow the skull's sway, which
+  // the stabiliser cannot tell from tilt (docs/vor.md).
+  auto built = build_scene(load_scene("scenes/stand.yaml", {"vor.enabled=false"}));
   const std::vector<double> rms = joint_speed_rms(*built, 1.0, 3.0);
   const auto& movable = built->model.movable_joints();
   for (std::size_t i = 0; i < rms.size(); ++i) {
@@ -161,6 +166,38 @@ TEST(StandTest, QuickStepJitterStaysWithinTheDocumentedBounds) {
     const bool eye = name.find("_eye_") != std::string::npos;
     EXPECT_LT(rms[i], eye ? 0.05 : 0.3) << name;
   }
+}
+
+// The FPGA's gaze stabiliser in the loop (paper eq. 3, y = y_d + (k·α − g_offset) with k = 3:
+// 3 PWM counts of 1/540 ms are one degree of Titch44 travel, docs/fpga.md "Units of eq. 3"):
+// bowing the head 20° turns the eyes back by as much, so the left optical axis keeps its
+// elevation in the world to within 2° (the skull's sway while standing is about ±1°); with the
+// VOR off the axis bows with the head.
+TEST(StandTest, GazeStabiliserKeepsTheGazeWhenTheHeadBows) {
+  const auto elevation_deg = [](double bow_deg, bool vor) {
+    auto built = build_scene(load_scene(
+        "scenes/stand.yaml",
+        {"duration_s=2", "robot.joints_deg={neck_pitch: " + std::to_string(bow_deg) + "}",
+         std::string("vor.enabled=") + (vor ? "true" : "false"), "vor.y_d_counts=[1080, 1080]",
+         "vor.g_offset_counts=0"}));
+    EXPECT_NE(built->gaze, nullptr);
+    attach_cameras(*built);  // for the camera poses only (the frame clock does not run)
+    double sum = 0.0;
+    int n = 0;
+    for (double t = 1.0; t <= 1.5; t += 0.05) {
+      built->sim->run_until(ticks_from_seconds(t));
+      const Eigen::Vector3d axis_W = built->cameras->X_WC(0).linear().col(2);
+      sum += std::asin(axis_W.z()) * 180.0 / M_PI;
+      ++n;
+    }
+    return sum / n;
+  };
+  const double level_on = elevation_deg(0.0, true);
+  const double bowed_on = elevation_deg(20.0, true);
+  const double level_off = elevation_deg(0.0, false);
+  const double bowed_off = elevation_deg(20.0, false);
+  EXPECT_NEAR(bowed_off - level_off, -20.0, 2.0);  // the bow itself, as the eyes see it
+  EXPECT_NEAR(bowed_on - level_on, 0.0, 2.0);      // compensated by eq. 3
 }
 
 }  // namespace

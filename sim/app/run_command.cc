@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "sim/app/commands.h"
+#include "sim/app/fpga_outputs.h"
 #include "sim/app/realtime_pacer.h"
 #include "sim/app/signals.h"
 #include "sim/app/version.h"
@@ -245,10 +246,12 @@ int run_command(const RunOptions& options) {
   std::string error_message;
   const TrajectoryRecorder* recorder = nullptr;
   std::unique_ptr<RunVideos> videos;
+  std::unique_ptr<FpgaRunOutputs> fpga_outputs;
   const auto wall_start = std::chrono::steady_clock::now();
   try {
     recorder = &sim.add<TrajectoryRecorder>("recorder", *built->physics, &*folder, rates);
     videos = std::make_unique<RunVideos>(*built, *folder);
+    fpga_outputs = std::make_unique<FpgaRunOutputs>(*built, *folder);
     std::unique_ptr<RealtimePacer> pacer;
     if (pty || options.realtime) {
       pacer = std::make_unique<RealtimePacer>(sim.now());

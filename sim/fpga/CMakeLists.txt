@@ -10,7 +10,9 @@ set(BUNNYSIM_FPGA_SOURCES
   burst_timing.cc
   fpga_resources.cc
   dma_port.cc
-  video_pipeline.cc)
+  video_pipeline.cc
+  gaze_loop.cc
+  synthetic_cameras.cc)
 set(BUNNYSIM_FPGA_TESTS
   camera_stream_test.cc
   sync_extractor_test.cc
@@ -36,7 +38,7 @@ foreach(test gaze_stabiliser_test pwm_generator_test gaze_titch44_test)
 endforeach()
 
 add_library(bunnysim_fpga ${BUNNYSIM_FPGA_SOURCES})
-target_link_libraries(bunnysim_fpga PUBLIC bunnysim_core bunnysim_sensors Eigen3::Eigen
+target_link_libraries(bunnysim_fpga PUBLIC bunnysim_core bunnysim_sensors bunnysim_actuators Eigen3::Eigen
   nlohmann_json::nlohmann_json)
 bunnysim_target_defaults(bunnysim_fpga)
 

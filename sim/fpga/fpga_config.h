@@ -44,6 +44,8 @@ struct FpgaDevice {
 };
 
 struct FpgaConfig {
+  /// The video pipeline runs whenever the eye cameras run (and this is set).
+  bool enabled = true;
   FpgaFidelity fidelity = FpgaFidelity::kPerLine;
   StreamFormat stream_format = StreamFormat::kDvp;
   double core_clock_hz = 200e6;

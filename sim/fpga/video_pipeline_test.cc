@@ -14,6 +14,7 @@
 #include "sim/core/event.h"
 #include "sim/core/simulator.h"
 #include "sim/fpga/fpga_resources.h"
+#include "sim/fpga/synthetic_cameras.h"
 
 namespace bunnysim {
 namespace {
@@ -60,66 +61,6 @@ std::vector<std::uint8_t> make_frame(int eye) {
   return yuyv;
 }
 
-/// Sends the same synthetic pair every frame with the OV7670's timing (global shutter, no
-/// exposure time): row r of frame f leaves at f·T_frame + capture offset + r·tLINE + 1280 PCLK.
-class FakeCameras : public Component {
- public:
-  FakeCameras(Simulator& sim, std::string name, FpgaVideoPipeline& fpga, const Ov7670Timing& timing)
-      : Component(sim, std::move(name)),
-        fpga_(fpga),
-        timing_(timing),
-        event_(*this, "row", Phase::kRender, [this] { send(); }) {
-    for (int eye = 0; eye < 2; ++eye)
-      frame_.eyes[static_cast<std::size_t>(eye)].yuyv = make_frame(eye);
-    event_.schedule(row_tick(0, 0));
-  }
-
-  [[nodiscard]] Tick row_tick(std::int64_t f, int r) const {
-    return f * timing_.frame_period_ticks() + timing_.capture_offset_ticks() +
-           timing_.row_offset_ticks(r) + timing_.line_readout_ticks();
-  }
-  [[nodiscard]] Tick capture_tick(std::int64_t f) const {
-    return f * timing_.frame_period_ticks() + timing_.capture_offset_ticks();
-  }
-
- private:
-  void send() {
-    const int bytes = timing_.line_bytes();
-    if (fpga_.config().fidelity == FpgaFidelity::kPerLine) {
-      CameraLine line;
-      line.frame_index = frame_index_;
-      line.row = row_;
-      line.capture_tick = capture_tick(frame_index_);
-      line.tick = now();
-      for (int eye = 0; eye < 2; ++eye) {
-        line.yuyv[static_cast<std::size_t>(eye)] = std::span<const std::uint8_t>(
-            frame_.eyes[static_cast<std::size_t>(eye)].yuyv.data() + std::ptrdiff_t{row_} * bytes,
-            static_cast<std::size_t>(bytes));
-      }
-      fpga_.push_line(line);
-    } else if (row_ == timing_.height_px() - 1) {
-      for (CameraFrame& f : frame_.eyes) {
-        f.frame_index = frame_index_;
-        f.capture_tick = capture_tick(frame_index_);
-        f.available_tick = now();
-      }
-      fpga_.push_frame(frame_);
-    }
-    if (++row_ == timing_.height_px()) {
-      row_ = 0;
-      ++frame_index_;
-    }
-    event_.schedule(row_tick(frame_index_, row_));
-  }
-
-  FpgaVideoPipeline& fpga_;
-  const Ov7670Timing& timing_;
-  StereoFrame frame_;
-  std::int64_t frame_index_ = 0;
-  int row_ = 0;
-  Event event_;
-};
-
 /// Everything the ports delivered.
 struct Delivered {
   std::vector<YFrameMessage> y[2];
@@ -134,7 +75,8 @@ struct Rig {
   explicit Rig(const FpgaConfig& config, int frames = 3)
       : sim(1),
         fpga(sim.add<FpgaVideoPipeline>("fpga", timing, config)),
-        cameras(sim.add<FakeCameras>("fake_cameras", fpga, timing)) {
+        cameras(sim.add<SyntheticCameras>("cameras", fpga, timing,
+                                          std::array{make_frame(0), make_frame(1)})) {
     for (int p = 0; p < 2; ++p) {
       DmaPort& port = fpga.port(p);
       port.add_y_frame_sink([this, p](const YFrameMessage& m) {
@@ -153,7 +95,7 @@ struct Rig {
   Ov7670Timing timing;
   Simulator sim;
   FpgaVideoPipeline& fpga;
-  FakeCameras& cameras;
+  SyntheticCameras& cameras;
   Delivered out;
 };
 

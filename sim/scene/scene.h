@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "sim/core/time.h"
+#include "sim/fpga/fpga_config.h"
+#include "sim/fpga/gaze_loop.h"
 #include "sim/physics/physics_config.h"
 #include "sim/sensors/camera_config.h"
 #include "sim/sensors/visual_world.h"
@@ -89,6 +91,9 @@ struct Scene {
   VisualWorldConfig visuals;
   CameraConfig cameras;
   ObserverConfig observer;
+  /// The skull FPGA (fpga.*) and its gaze stabiliser (vor.*).
+  FpgaConfig fpga;
+  VorConfig vor;
   RecordConfig record;
   /// The --set overrides applied, in order, as "key.path=value".
   std::vector<std::string> overrides;

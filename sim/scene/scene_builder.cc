@@ -67,6 +67,9 @@ void attach_actuators(const Scene& scene, const std::vector<double>& q0, BuiltSc
       auto servo = std::make_unique<Titch44Servo>(Titch44Parameters{}, mapping);
       servo->set_pulse_width_us(
           titch44_pulse_for_angle_us(servo->parameters(), mapping.servo_angle_rad(q0[i])));
+      if (spec.pwm_channel >= 0 && spec.pwm_channel < 8) {
+        built.pwm_servos[static_cast<std::size_t>(spec.pwm_channel)] = servo.get();
+      }
       built.actuators.push_back(std::move(servo));
     } else {
       built.actuators.push_back(make_pd(scene, joint, q0[i]));
@@ -167,7 +170,17 @@ void attach_cameras(BuiltScene& built) {
                                                 built.physics->objects(), visuals);
   built.cameras = &built.sim->add<CameraRig>("cameras", *built.physics, built.model, *built.visuals,
                                              scene.cameras);
-  if (eye_cameras_run(scene)) built.cameras->start();
+  if (eye_cameras_run(scene)) {
+    built.cameras->start();
+    if (scene.fpga.enabled) {
+      built.fpga = &built.sim->add<FpgaVideoPipeline>(
+          "fpga", built.cameras->timing(), scene.fpga,
+          scene.fpga.vergence.jitter.enabled
+              ? std::optional<RandomStream>(RandomStream(scene.seed, "fpga.vergence.jitter"))
+              : std::nullopt);
+      built.fpga->connect(*built.cameras);
+    }
+  }
   if (scene.observer.enabled) {
     built.observer =
         &built.sim->add<ObserverCamera>("observer", *built.physics, *built.visuals, scene.observer);
@@ -202,6 +215,14 @@ std::unique_ptr<BuiltScene> build_scene(const Scene& scene) {
     built->accelerometer =
         &sim.add<SkullAccelerometer>("skull_accelerometer", *built->physics, model);
     built->accelerometer->start();
+  }
+  const bool has_titch44 = std::any_of(built->pwm_servos.begin(), built->pwm_servos.end(),
+                                       [](const Titch44Servo* s) { return s != nullptr; });
+  if (has_titch44) {
+    VorConfig vor = scene.vor;
+    if (built->accelerometer == nullptr) vor.enabled = false;  // nothing to stabilise from
+    built->gaze = &sim.add<FpgaGazeLoop>("fpga_gaze", built->accelerometer, built->pwm_servos, vor);
+    built->gaze->start();
   }
   if (eye_cameras_run(scene) || observer_runs(scene)) attach_cameras(*built);
   return built;

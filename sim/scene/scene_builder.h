@@ -11,12 +11,14 @@
 #include "sim/bus/bus_master.h"
 #include "sim/bus/dynamixel_bus.h"
 #include "sim/core/simulator.h"
+#include "sim/fpga/gaze_loop.h"
+#include "sim/fpga/video_pipeline.h"
 #include "sim/model/robot_model.h"
 #include "sim/physics/physics_world.h"
 #include "sim/scene/scene.h"
 #include "sim/sensors/camera_rig.h"
-#include "sim/sensors/skull_accelerometer.h"
 #include "sim/sensors/observer_camera.h"
+#include "sim/sensors/skull_accelerometer.h"
 #include "sim/sensors/visual_world.h"
 
 namespace bunnysim {
@@ -48,6 +50,12 @@ struct BuiltScene {
   /// The observer camera (owned by `sim`) when the scene's observer is enabled and the cameras
   /// are attached; its frame clock runs only when record.video.observer asks for its video.
   ObserverCamera* observer = nullptr;
+  /// The Titch44 servo on each FPGA PWM channel (servo actuation; null where none).
+  std::array<Titch44Servo*, 8> pwm_servos{};
+  /// The FPGA's gaze stabiliser and PWM generator (owned by `sim`), with servo actuation.
+  FpgaGazeLoop* gaze = nullptr;
+  /// The FPGA's video pipeline (owned by `sim`) when fpga.enabled and the eye cameras run.
+  FpgaVideoPipeline* fpga = nullptr;
 };
 
 /// Whether the eye cameras' frame clock runs in a run of `scene`: when cameras.enabled, or when

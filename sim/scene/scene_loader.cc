@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "sim/core/error.h"
+#include "sim/fpga/fpga_resources.h"
 #include "sim/scene/yaml_tree.h"
 
 namespace bunnysim {
@@ -34,8 +35,17 @@ using Kind = YamlNode::Kind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The keys of each section, in the order docs/scenes.md lists them.
-const Keys kTopKeys = {"seed",    "duration_s", "robot", "physics",
-                       "cameras", "observer",   "world", "record"};
+const Keys kTopKeys = {"seed",     "duration_s", "robot", "physics", "cameras",
+                       "observer", "world",      "fpga",  "vor",     "record"};
+const Keys kFpgaKeys = {"enabled",        "fidelity",       "stream_format",
+                        "core_clock_mhz", "cdc_fifo_bytes", "correlator_fifo_px",
+                        "blob_classes",   "vergence",       "dma"};
+const Keys kFpgaVergenceKeys = {"method", "template_px", "jitter"};
+const Keys kFpgaJitterKeys = {"enabled", "max_dx_px", "max_dy_px", "probability"};
+const Keys kFpgaDmaKeys = {"bandwidth_MB_s", "fifo_bytes"};
+const Keys kBlobClassKeys = {"y", "u", "v"};
+const Keys kVorKeys = {"enabled", "gain_counts_per_deg", "y_d_counts", "g_offset_counts",
+                       "calibrate_s"};
 const Keys kRobotKeys = {
     "model",     "pose",       "joints_deg",       "initial_joint_noise_deg", "pd",
     "actuation", "controller", "supply_voltage_V", "supply_resistance_ohm",   "base_motion"};
@@ -212,6 +222,8 @@ class Reader {
     read_cameras(top, scene);
     read_observer(top, scene);
     read_world(top, scene);
+    read_fpga(top, scene);
+    read_vor(top, scene);
     read_record(top, scene);
     return scene;
   }
@@ -662,6 +674,140 @@ class Reader {
     opt_bool(noise, "enabled", c.noise_enabled);
     opt_number(noise, "full_well_electrons", left_open(0, 1e7), c.full_well_electrons);
     opt_number(noise, "read_noise_electrons", closed(0, 1e4), c.read_noise_electrons);
+  }
+
+  void read_fpga(const Section& top, Scene& scene) const {
+    const Section fpga = section(top, "fpga", kFpgaKeys);
+    FpgaConfig& f = scene.fpga;
+    opt_bool(fpga, "enabled", f.enabled);
+    opt_choice(fpga, "fidelity", "fpga.fidelity", "fidelity",
+               {{"per_line", FpgaFidelity::kPerLine}, {"per_frame", FpgaFidelity::kPerFrame}},
+               f.fidelity);
+    opt_choice(fpga, "stream_format", "fpga.stream_format", "stream format",
+               {{"dvp", StreamFormat::kDvp}, {"bt656", StreamFormat::kBt656}}, f.stream_format);
+    if (const YamlNode* node = fpga.get("core_clock_mhz")) {
+      f.core_clock_hz = number(*node, "fpga.core_clock_mhz", closed(1, 500)) * 1e6;
+    }
+    opt_int(fpga, "cdc_fifo_bytes", 2, 65'536, f.cdc_fifo_bytes);
+    opt_int(fpga, "correlator_fifo_px", 2, 65'536, f.correlator_fifo_px);
+    if (const YamlEntry* classes = fpga.entry("blob_classes");
+        classes != nullptr && classes->value.kind != Kind::kNull) {
+      if (classes->value.kind != Kind::kMap || classes->value.entries.empty()) {
+        fail(classes->value.origin,
+             "fpga.blob_classes: expected a mapping of class names to YUV boxes "
+             "({ orange_ball: { y: [60, 235], u: [45, 110], v: [163, 225] } }), got " +
+                 describe_node(classes->value));
+      }
+      if (classes->value.entries.size() > static_cast<std::size_t>(kMaxBlobClasses)) {
+        fail(classes->value.origin, "fpga.blob_classes: at most " +
+                                        std::to_string(kMaxBlobClasses) + " classes, got " +
+                                        std::to_string(classes->value.entries.size()));
+      }
+      f.blob_classes.clear();
+      for (const YamlEntry& c : classes->value.entries) {
+        const std::string path = "fpga.blob_classes." + c.key;
+        Section box;
+        box.path = path;
+        box.origin = c.key_origin;
+        box.present = true;
+        BlobClass bc;
+        bc.name = c.key;
+        if (c.value.kind == Kind::kNull) {  // a spare class: matches nothing
+          f.blob_classes.push_back(bc);
+          continue;
+        }
+        if (c.value.kind != Kind::kMap) {
+          fail(c.value.origin, path +
+                                   ": expected { y: [lo, hi], u: [lo, hi], v: [lo, hi] } or null "
+                                   "(a spare class), got " +
+                                   describe_node(c.value));
+        }
+        check_keys(c.value, path, kBlobClassKeys);
+        box.map = &c.value;
+        read_byte_range(box, "y", bc.box.y_min, bc.box.y_max);
+        read_byte_range(box, "u", bc.box.u_min, bc.box.u_max);
+        read_byte_range(box, "v", bc.box.v_min, bc.box.v_max);
+        f.blob_classes.push_back(bc);
+      }
+    }
+    const Section verg = section(fpga, "vergence", kFpgaVergenceKeys);
+    opt_choice(verg, "method", "fpga.vergence.method", "vergence method",
+               {{"correlation", VergenceMethod::kCorrelation},
+                {"normalised", VergenceMethod::kNormalised}},
+               f.vergence.method);
+    opt_int(verg, "template_px", 3, 64, f.vergence.template_px);
+    if (f.vergence.template_px % 2 == 0) {
+      fail(verg.origin_of("template_px"),
+           "fpga.vergence.template_px: " + std::to_string(f.vergence.template_px) +
+               " must be odd (the fovea has a centre pixel)");
+    }
+    const Section jitter = section(verg, "jitter", kFpgaJitterKeys);
+    opt_bool(jitter, "enabled", f.vergence.jitter.enabled);
+    opt_int(jitter, "max_dx_px", 0, 20, f.vergence.jitter.max_dx_px);
+    opt_int(jitter, "max_dy_px", 0, 20, f.vergence.jitter.max_dy_px);
+    opt_number(jitter, "probability", closed(0, 1), f.vergence.jitter.probability);
+    const Section dma = section(fpga, "dma", kFpgaDmaKeys);
+    for (DmaPortConfig& port : f.dma) {
+      if (const YamlNode* node = dma.get("bandwidth_MB_s")) {
+        port.bandwidth_bytes_per_s =
+            number(*node, "fpga.dma.bandwidth_MB_s", closed(0.01, 1000)) * 1e6;
+      }
+      opt_int(dma, "fifo_bytes", 16, 1 << 20, port.fifo_bytes);
+    }
+    // The design must fit the device (fpga_resources.h): refused here, naming the stage.
+    try {
+      require_fit(make_resource_report(fpga_stage_resources(f), f.device));
+    } catch (const SimError& e) {
+      fail(fpga.origin, "fpga: " + e.message());
+    }
+  }
+
+  /// `key: [lo, hi]`, two integers 0..255 with lo ≤ hi.
+  void read_byte_range(const Section& s, std::string_view key, std::uint8_t& lo,
+                       std::uint8_t& hi) const {
+    const YamlNode* node = s.get(key);
+    const std::string path = s.key_path(key);
+    if (node == nullptr) fail(s.origin, path + ": missing; expected [lo, hi] of 0..255");
+    if (node->kind != Kind::kSequence || node->items.size() != 2) {
+      fail(node->origin, path + ": expected [lo, hi] of 0..255, got " + describe_node(*node));
+    }
+    const auto a = integer(node->items[0], path + "[0]", 0, 255);
+    const auto b = integer(node->items[1], path + "[1]", 0, 255);
+    if (a > b)
+      fail(node->origin, path + ": lo " + std::to_string(a) + " is above hi " + std::to_string(b));
+    lo = static_cast<std::uint8_t>(a);
+    hi = static_cast<std::uint8_t>(b);
+  }
+
+  void read_vor(const Section& top, Scene& scene) const {
+    const Section vor = section(top, "vor", kVorKeys);
+    VorConfig& v = scene.vor;
+    opt_bool(vor, "enabled", v.enabled);
+    opt_number(vor, "gain_counts_per_deg", open_interval(-32, 32), v.gain_counts_per_deg);
+    if (const YamlNode* node = vor.get("y_d_counts");
+        node != nullptr && node->kind != Kind::kNull) {
+      if (node->kind != Kind::kSequence || node->items.size() != 2) {
+        fail(node->origin,
+             "vor.y_d_counts: expected [left, right] in PWM counts of 1/540 ms "
+             "(810..1350), got " +
+                 describe_node(*node));
+      }
+      std::array<std::int32_t, 2> y{};
+      for (std::size_t i = 0; i < 2; ++i) {
+        y[i] = static_cast<std::int32_t>(
+            integer(node->items[i], "vor.y_d_counts[" + std::to_string(i) + "]", 810, 1350));
+      }
+      v.y_d_counts = y;
+    }
+    if (const YamlNode* node = vor.get("g_offset_counts");
+        node != nullptr && node->kind != Kind::kNull) {
+      v.g_offset_counts =
+          static_cast<std::int32_t>(integer(*node, "vor.g_offset_counts", -1000, 1000));
+    }
+    if (const YamlNode* node = vor.get("calibrate_s")) {
+      v.calibrate =
+          ticks(*node, "vor.calibrate_s", number(*node, "vor.calibrate_s", closed(0, 60)));
+    }
   }
 
   void read_observer(const Section& top, Scene& scene) const {

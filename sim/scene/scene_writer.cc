@@ -371,6 +371,53 @@ std::string resolved_scene_yaml(const Scene& scene) {
     }
   }
 
+  // FPGA.
+  const FpgaConfig& fpga = scene.fpga;
+  put(0, "fpga:");
+  put(2, "enabled: " + boolean(fpga.enabled));
+  put(2, std::string("fidelity: ") + to_string(fpga.fidelity));
+  put(2, std::string("stream_format: ") +
+             (fpga.stream_format == StreamFormat::kDvp ? "dvp" : "bt656"));
+  put(2, "core_clock_mhz: " + format_number(fpga.core_clock_hz / 1e6));
+  put(2, "cdc_fifo_bytes: " + std::to_string(fpga.cdc_fifo_bytes));
+  put(2, "correlator_fifo_px: " + std::to_string(fpga.correlator_fifo_px));
+  put(2, "blob_classes:");
+  for (const BlobClass& c : fpga.blob_classes) {
+    const auto range = [](int lo, int hi) {
+      return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    };
+    if (c.box.y_min > c.box.y_max || c.box.u_min > c.box.u_max || c.box.v_min > c.box.v_max) {
+      put(4, c.name + ": null");  // a spare class: matches nothing
+      continue;
+    }
+    put(4, c.name + ": {y: " + range(c.box.y_min, c.box.y_max) + ", u: " +
+               range(c.box.u_min, c.box.u_max) + ", v: " + range(c.box.v_min, c.box.v_max) + "}");
+  }
+  put(2, "vergence:");
+  put(4, std::string("method: ") +
+             (fpga.vergence.method == VergenceMethod::kCorrelation ? "correlation" : "normalised"));
+  put(4, "template_px: " + std::to_string(fpga.vergence.template_px));
+  put(4, "jitter:");
+  put(6, "enabled: " + boolean(fpga.vergence.jitter.enabled));
+  put(6, "max_dx_px: " + std::to_string(fpga.vergence.jitter.max_dx_px));
+  put(6, "max_dy_px: " + std::to_string(fpga.vergence.jitter.max_dy_px));
+  put(6, "probability: " + format_number(fpga.vergence.jitter.probability));
+  put(2, "dma:");
+  put(4, "bandwidth_MB_s: " + format_number(fpga.dma[0].bandwidth_bytes_per_s / 1e6));
+  put(4, "fifo_bytes: " + std::to_string(fpga.dma[0].fifo_bytes));
+
+  // VOR.
+  const VorConfig& vor = scene.vor;
+  put(0, "vor:");
+  put(2, "enabled: " + boolean(vor.enabled));
+  put(2, "gain_counts_per_deg: " + format_number(vor.gain_counts_per_deg));
+  put(2, "y_d_counts: " + (vor.y_d_counts ? "[" + std::to_string((*vor.y_d_counts)[0]) + ", " +
+                                                std::to_string((*vor.y_d_counts)[1]) + "]"
+                                          : std::string("null")));
+  put(2, "g_offset_counts: " +
+             (vor.g_offset_counts ? std::to_string(*vor.g_offset_counts) : std::string("null")));
+  put(2, "calibrate_s: " + format_number(seconds_from_ticks(vor.calibrate)));
+
   // Record.
   const RecordConfig& record = scene.record;
   put(0, "record:");
