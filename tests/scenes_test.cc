@@ -106,6 +106,59 @@ TEST(ScenesTest, StereoLabShowsTheTeaBoxAndTheClothToBothEyes) {
   }
 }
 
+// The FPGA's vergence correlator on rendered images, through the whole pipeline: the stereo
+// lab's eyes at 30 fps into the FPGA (per-frame fidelity), the result for template frame n (left)
+// searched in right frame n+1 against cv::matchTemplate on the same 8-bit data (the 2×2 rounded
+// luma mean of paper Fig. 3, computed here from the frames' YUYV): TM_CCORR for eq. 2,
+// TM_CCOEFF_NORMED for eq. 1 (issue 5 §9).
+TEST(ScenesTest, StereoLabVergenceEqualsOpenCvMatchTemplateOnRenderedFrames) {
+  for (const auto& [method, cv_method] :
+       {std::pair{"correlation", cv::TM_CCORR}, std::pair{"normalised", cv::TM_CCOEFF_NORMED}}) {
+    SCOPED_TRACE(method);
+    auto built = build_scene(
+        load_scene("scenes/stereo_lab.yaml",
+                   {"fpga.fidelity=per_frame", std::string("fpga.vergence.method=") + method}));
+    ASSERT_NE(built->fpga, nullptr);
+    std::vector<std::array<cv::Mat, 2>> y_frames;  // per frame: both eyes' 320×240 Y
+    built->cameras->add_sink([&](const StereoFrame& f) {
+      std::array<cv::Mat, 2> y;
+      for (int e = 0; e < 2; ++e) {
+        const std::vector<std::uint8_t>& yuyv = f.eyes[static_cast<std::size_t>(e)].yuyv;
+        cv::Mat m(240, 320, CV_8UC1);
+        const auto luma = [&](int r, int c) {
+          return int{yuyv[(static_cast<std::size_t>(r) * 640 + static_cast<std::size_t>(c)) * 2]};
+        };
+        for (int r = 0; r < 240; ++r)
+          for (int c = 0; c < 320; ++c)
+            m.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(
+                (luma(2 * r, 2 * c) + luma(2 * r, 2 * c + 1) + luma(2 * r + 1, 2 * c) +
+                 luma(2 * r + 1, 2 * c + 1) + 2) >>
+                2);
+        y[static_cast<std::size_t>(e)] = m;
+      }
+      y_frames.push_back(y);
+    });
+    std::vector<VergenceMessage> results;
+    built->fpga->port(0).add_vergence_sink([&](const VergenceMessage& m) { results.push_back(m); });
+    built->sim->run_until(ticks_from_seconds(0.2));
+    ASSERT_GE(results.size(), 3U);
+    for (const VergenceMessage& m : results) {
+      const auto n = static_cast<std::size_t>(m.result.template_frame);
+      ASSERT_LT(n + 1, y_frames.size());
+      EXPECT_EQ(m.result.search_frame, n + 1);
+      const cv::Mat tmpl = y_frames[n][0](cv::Rect(150, 110, 21, 21)).clone();
+      cv::Mat score;
+      cv::matchTemplate(y_frames[n + 1][1], tmpl, score, cv_method);
+      cv::Point best;
+      cv::minMaxLoc(score, nullptr, nullptr, nullptr, &best);
+      EXPECT_EQ(m.result.x, best.x) << "frame " << n;
+      EXPECT_EQ(m.result.y, best.y) << "frame " << n;
+      std::printf("[ measured ] %s, template frame %zu: dx %d, dy %d\n", method, n, m.result.dx,
+                  m.result.dy);
+    }
+  }
+}
+
 // robot.base_motion (docs/scenes.md): the base is carried at a constant velocity, so the left
 // eye's optical frame X_WC translates by v·(t − start_s) (clamped to the motion's interval) from
 // where it was at start_s, within 1 mm, and does not turn (within 0.1°), sampled every 10 ms
