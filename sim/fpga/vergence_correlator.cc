@@ -21,10 +21,17 @@ namespace {
   throw SimError("vergence correlator: " + what, context);
 }
 
-// Window positions are computed in blocks of kBlock vectors (register blocking); a row's
-// positions are padded to a multiple of kBlock · 8 so that every engine runs whole blocks.
-constexpr int kBlock = 5;
-constexpr int kPadPositions = kBlock * 8;
+// Window positions are computed in SIMD vectors of 4 (SSE2) or 8 (AVX2) positions; a row's
+// positions are padded to a multiple of 8 so that both engines run whole vectors (300 → 304).
+constexpr int kPadPositions = 8;
+// A row's vectors run in blocks of at most kMaxBlock* vectors, of balanced sizes (38 AVX2
+// vectors: 13, 13, 12): one accumulator register a vector, so a block's sums stay in registers
+// over all t · ⌈t/2⌉ tap pairs. AVX2: 13 accumulators, the broadcast tap pair and one product
+// (15 of the 16 ymm registers; the loads fold into vpmaddwd). SSE2's pmaddwd overwrites its
+// operand and cannot fold unaligned loads, so it needs more scratch registers: 8 (measured
+// fastest of 6..13 on the 320-px row).
+constexpr int kMaxBlockAvx2 = 13;
+constexpr int kMaxBlockSse2 = 8;
 
 __extension__ using U128 = unsigned __int128;
 
@@ -43,56 +50,170 @@ void correlate_portable(const std::uint8_t* const* rows, const std::uint8_t* tmp
   }
 }
 
+// The first maximum of c[0 .. n) if it is above `above`, else −1 (eq. 2's argmax step).
+int first_max_portable(const std::int32_t* c, int n, std::int32_t above) {
+  int bx = -1;
+  for (int x = 0; x < n; ++x) {
+    if (c[x] > above) {
+      above = c[x];
+      bx = x;
+    }
+  }
+  return bx;
+}
+
+// The pair words of one complete row: P(x) = R(x) | R(x+1) << 16 for x < W, with R(W) = 0.
+void build_pair_words(const std::uint8_t* row, int width, std::uint32_t* pw) {
+  int x = 0;
+#if defined(BUNNYSIM_VERGENCE_X86)
+  // 16 words at a time from R(x .. x+16) (all inside the row): zero-extend to 16 bits and
+  // interleave R(x + m) with R(x + m + 1).
+  const __m128i zero = _mm_setzero_si128();
+  for (; x + 16 < width; x += 16) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x + 1));
+    const __m128i a_lo = _mm_unpacklo_epi8(a, zero);
+    const __m128i a_hi = _mm_unpackhi_epi8(a, zero);
+    const __m128i b_lo = _mm_unpacklo_epi8(b, zero);
+    const __m128i b_hi = _mm_unpackhi_epi8(b, zero);
+    auto* out = reinterpret_cast<__m128i*>(pw + x);
+    _mm_storeu_si128(out, _mm_unpacklo_epi16(a_lo, b_lo));
+    _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(a_lo, b_lo));
+    _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(a_hi, b_hi));
+    _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(a_hi, b_hi));
+  }
+#endif
+  for (; x < width - 1; ++x)
+    pw[x] = std::uint32_t{row[x]} | std::uint32_t{row[x + 1]} << 16U;
+  pw[width - 1] = row[width - 1];
+}
+
 #if defined(BUNNYSIM_VERGENCE_X86)
 // SIMD engines on the pair words P(x) = R(x) | R(x+1) << 16 and the tap pairs
 // W(k) = T(2k) | T(2k+1) << 16: one pmaddwd gives, for 4 (8) consecutive positions,
 // R(x+2k)·T(2k) + R(x+2k+1)·T(2k+1). Operands are 0..255 in signed 16-bit lanes, so the
 // products and their sums (≤ t² · 255² < 2^31) are exact.
-void correlate_sse2(const std::uint32_t* const* rows, const std::uint32_t* weights, int t,
-                    int pairs, int padded, std::int32_t* out) {
-  for (int x0 = 0; x0 < padded; x0 += 4 * kBlock) {
-    __m128i acc[kBlock];
-    for (auto& a : acc)
-      a = _mm_setzero_si128();
-    for (int j = 0; j < t; ++j) {
-      const std::uint32_t* r = rows[j] + x0;
-      const std::uint32_t* w = weights + j * pairs;
-      for (int k = 0; k < pairs; ++k) {
-        const __m128i wk = _mm_set1_epi32(static_cast<int>(w[k]));
-        const std::uint32_t* p = r + 2 * k;
-        for (int b = 0; b < kBlock; ++b) {
-          const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 4 * b));
-          acc[b] = _mm_add_epi32(acc[b], _mm_madd_epi16(v, wk));
-        }
+//
+// One block: B vectors from position x0 (the loops over b are unrolled, so acc[] is held in
+// registers; the loads fold into pmaddwd). Per tap pair: one broadcast, B pmaddwd, B adds.
+using BlockFn = void (*)(const std::uint32_t* const* rows, const std::uint32_t* weights, int t,
+                         int pairs, int x0, std::int32_t* out);
+
+template <int B>
+void sse2_block(const std::uint32_t* const* rows, const std::uint32_t* weights, int t, int pairs,
+                int x0, std::int32_t* out) {
+  __m128i acc[B];
+#pragma GCC unroll 16
+  for (int b = 0; b < B; ++b)
+    acc[b] = _mm_setzero_si128();
+  for (int j = 0; j < t; ++j) {
+    const std::uint32_t* r = rows[j] + x0;
+    const std::uint32_t* w = weights + j * pairs;
+    for (int k = 0; k < pairs; ++k) {
+      const __m128i wk = _mm_set1_epi32(static_cast<int>(w[k]));
+      const std::uint32_t* p = r + 2 * k;
+#pragma GCC unroll 16
+      for (int b = 0; b < B; ++b) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 4 * b));
+        acc[b] = _mm_add_epi32(acc[b], _mm_madd_epi16(v, wk));
       }
     }
-    for (int b = 0; b < kBlock; ++b)
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x0 + 4 * b), acc[b]);
+  }
+#pragma GCC unroll 16
+  for (int b = 0; b < B; ++b)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x0 + 4 * b), acc[b]);
+}
+
+template <int B>
+__attribute__((target("avx2"))) void avx2_block(const std::uint32_t* const* rows,
+                                                const std::uint32_t* weights, int t, int pairs,
+                                                int x0, std::int32_t* out) {
+  __m256i acc[B];
+#pragma GCC unroll 16
+  for (int b = 0; b < B; ++b)
+    acc[b] = _mm256_setzero_si256();
+  for (int j = 0; j < t; ++j) {
+    const std::uint32_t* r = rows[j] + x0;
+    const std::uint32_t* w = weights + j * pairs;
+    for (int k = 0; k < pairs; ++k) {
+      const __m256i wk = _mm256_set1_epi32(static_cast<int>(w[k]));
+      const std::uint32_t* p = r + 2 * k;
+#pragma GCC unroll 16
+      for (int b = 0; b < B; ++b) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 8 * b));
+        acc[b] = _mm256_add_epi32(acc[b], _mm256_madd_epi16(v, wk));
+      }
+    }
+  }
+#pragma GCC unroll 16
+  for (int b = 0; b < B; ++b)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x0 + 8 * b), acc[b]);
+}
+
+// The block kernels by size (index B, 1..kMaxBlock*).
+constexpr BlockFn kSse2Blocks[kMaxBlockSse2 + 1] = {nullptr,       sse2_block<1>, sse2_block<2>,
+                                                    sse2_block<3>, sse2_block<4>, sse2_block<5>,
+                                                    sse2_block<6>, sse2_block<7>, sse2_block<8>};
+constexpr BlockFn kAvx2Blocks[kMaxBlockAvx2 + 1] = {
+    nullptr,        avx2_block<1>,  avx2_block<2>,  avx2_block<3>, avx2_block<4>,
+    avx2_block<5>,  avx2_block<6>,  avx2_block<7>,  avx2_block<8>, avx2_block<9>,
+    avx2_block<10>, avx2_block<11>, avx2_block<12>, avx2_block<13>};
+
+// A row of `padded` positions in vectors of `lanes`, as balanced blocks of at most
+// `max_block` vectors (kernels[1 .. max_block]).
+void correlate_blocks(const BlockFn* kernels, int max_block, int lanes,
+                      const std::uint32_t* const* rows, const std::uint32_t* weights, int t,
+                      int pairs, int padded, std::int32_t* out) {
+  const int vectors = padded / lanes;
+  const int blocks = (vectors + max_block - 1) / max_block;
+  int x0 = 0;
+  for (int i = 0; i < blocks; ++i) {
+    const int n = vectors / blocks + (i < vectors % blocks ? 1 : 0);
+    kernels[n](rows, weights, t, pairs, x0, out);
+    x0 += lanes * n;
   }
 }
 
-__attribute__((target("avx2"))) void correlate_avx2(const std::uint32_t* const* rows,
-                                                    const std::uint32_t* weights, int t, int pairs,
-                                                    int padded, std::int32_t* out) {
-  for (int x0 = 0; x0 < padded; x0 += 8 * kBlock) {
-    __m256i acc[kBlock];
-    for (auto& a : acc)
-      a = _mm256_setzero_si256();
-    for (int j = 0; j < t; ++j) {
-      const std::uint32_t* r = rows[j] + x0;
-      const std::uint32_t* w = weights + j * pairs;
-      for (int k = 0; k < pairs; ++k) {
-        const __m256i wk = _mm256_set1_epi32(static_cast<int>(w[k]));
-        const std::uint32_t* p = r + 2 * k;
-        for (int b = 0; b < kBlock; ++b) {
-          const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 8 * b));
-          acc[b] = _mm256_add_epi32(acc[b], _mm256_madd_epi16(v, wk));
-        }
-      }
+// first_max_portable with the row maximum found 4 (8) lanes at a time; the position is then
+// looked up only when the maximum beats `above` (a few rows a frame).
+int first_max_sse2(const std::int32_t* c, int n, std::int32_t above) {
+  int x = 0;
+  std::int32_t m = above;
+  if (n >= 4) {
+    __m128i mv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
+    for (x = 4; x + 4 <= n; x += 4) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + x));
+      const __m128i gt = _mm_cmpgt_epi32(v, mv);  // SSE2 has no pmaxsd
+      mv = _mm_or_si128(_mm_and_si128(gt, v), _mm_andnot_si128(gt, mv));
     }
-    for (int b = 0; b < kBlock; ++b)
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x0 + 8 * b), acc[b]);
+    alignas(16) std::int32_t lanes[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes), mv);
+    for (const std::int32_t l : lanes)
+      m = std::max(m, l);
   }
+  for (; x < n; ++x)
+    m = std::max(m, c[x]);
+  if (m <= above) return -1;
+  return static_cast<int>(std::find(c, c + n, m) - c);
+}
+
+__attribute__((target("avx2"))) int first_max_avx2(const std::int32_t* c, int n,
+                                                   std::int32_t above) {
+  int x = 0;
+  std::int32_t m = above;
+  if (n >= 8) {
+    __m256i mv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c));
+    for (x = 8; x + 8 <= n; x += 8)
+      mv = _mm256_max_epi32(mv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + x)));
+    __m128i h = _mm_max_epi32(_mm256_castsi256_si128(mv), _mm256_extracti128_si256(mv, 1));
+    h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0x4E));
+    h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0xB1));
+    m = std::max(m, _mm_cvtsi128_si32(h));
+  }
+  for (; x < n; ++x)
+    m = std::max(m, c[x]);
+  if (m <= above) return -1;
+  return static_cast<int>(std::find(c, c + n, m) - c);
 }
 #endif
 
@@ -317,9 +438,7 @@ bool VergenceCorrelator::push_right(const YRun& run) {
 
   // Row r complete: its pair words, then the window row whose last row it is.
   std::uint32_t* pw = ring_pairs_.data() + static_cast<std::size_t>(slot) * stride_;
-  for (int x = 0; x < width_ - 1; ++x)
-    pw[x] = std::uint32_t{dst[x]} | std::uint32_t{dst[x + 1]} << 16U;
-  pw[width_ - 1] = dst[width_ - 1];  // R(W) = 0
+  build_pair_words(dst, width_, pw);
   const int y = r - (t_ - 1);
   if (!searching_ || y < 0 || y >= costs_.positions_y) return false;
   search_row(y);
@@ -350,10 +469,12 @@ void VergenceCorrelator::correlate_row(int y) {
   switch (engine_) {
 #if defined(BUNNYSIM_VERGENCE_X86)
     case VergenceEngine::kAvx2:
-      correlate_avx2(pair_rows, weights_.data(), t_, pairs_, padded_, scores_.data());
+      correlate_blocks(kAvx2Blocks, kMaxBlockAvx2, 8, pair_rows, weights_.data(), t_, pairs_,
+                       padded_, scores_.data());
       return;
     case VergenceEngine::kSse2:
-      correlate_sse2(pair_rows, weights_.data(), t_, pairs_, padded_, scores_.data());
+      correlate_blocks(kSse2Blocks, kMaxBlockSse2, 4, pair_rows, weights_.data(), t_, pairs_,
+                       padded_, scores_.data());
       return;
 #endif
     default:
@@ -368,16 +489,23 @@ void VergenceCorrelator::search_row(int y) {
   const std::int32_t* c = scores_.data();
   if (config_.method == VergenceMethod::kCorrelation) {
     // First maximum in raster order: strictly greater only.
+    const std::int32_t above = best_set_ ? static_cast<std::int32_t>(best_c_) : -1;
     int bx = -1;
-    std::int32_t bc = best_set_ ? static_cast<std::int32_t>(best_c_) : -1;
-    for (int x = 0; x < px; ++x) {
-      if (c[x] > bc) {
-        bc = c[x];
-        bx = x;
-      }
+    switch (engine_) {
+#if defined(BUNNYSIM_VERGENCE_X86)
+      case VergenceEngine::kAvx2:
+        bx = first_max_avx2(c, px, above);
+        break;
+      case VergenceEngine::kSse2:
+        bx = first_max_sse2(c, px, above);
+        break;
+#endif
+      default:
+        bx = first_max_portable(c, px, above);
+        break;
     }
     if (bx >= 0) {
-      best_c_ = bc;
+      best_c_ = c[bx];
       best_x_ = bx;
       best_y_ = y;
       best_set_ = true;

@@ -301,7 +301,7 @@ class VergenceCorrelator {
   int fovea_x_;
   int fovea_y_;
   int pairs_;   // ⌈t/2⌉ tap pairs a template row
-  int padded_;  // positions a row computed (positions_x rounded up to the SIMD block)
+  int padded_;  // positions a row computed (positions_x rounded up to 8, one AVX2 vector)
   int stride_;  // uint32 pair words a ring row
   std::optional<RandomStream> rng_;
 

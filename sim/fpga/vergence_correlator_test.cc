@@ -375,6 +375,96 @@ TEST(VergenceEq2, ArgmaxEqualsOpenCvCcorr) {
   EXPECT_EQ(r.y, p.y);
 }
 
+// Other geometries (template sizes odd and even, 1..64; rows whose positions are not a whole
+// number of SIMD vectors or blocks; the widest image): every engine's argmax and eq. 2 sum equal
+// a plain integer loop, on random images and with the unique best window planted at the last
+// position (W − t, H − t) (the last valid lane of the last row: padding lanes must not count).
+TEST(VergenceEq2, EnginesEqualTheReferenceOnOtherGeometries) {
+  struct Geometry {
+    int w;
+    int h;
+    int t;
+  };
+  const Geometry geometries[] = {{64, 48, 1},  {64, 48, 2},   {100, 60, 7},  {333, 97, 21},
+                                 {75, 75, 22}, {130, 70, 64}, {1024, 80, 33}};
+  std::mt19937 rng(99);
+  for (const Geometry& g : geometries) {
+    for (const bool planted : {false, true}) {
+      const auto size = static_cast<std::size_t>(g.w * g.h);
+      Image left(size);
+      Image right(size);
+      // Planted: a template of 1..255 and a dim right image (0..100) with a t × t square of 255
+      // at the last position: any other window holds a dim pixel, so it scores less.
+      for (auto& p : left)
+        p = static_cast<std::uint8_t>(planted ? 1 + rng() % 255 : rng() % 256);
+      for (auto& p : right)
+        p = static_cast<std::uint8_t>(planted ? rng() % 101 : rng() % 256);
+      const int fx = (g.w - g.t + 1) / 2;
+      const int fy = (g.h - g.t + 1) / 2;
+      if (planted) {
+        for (int y = g.h - g.t; y < g.h; ++y) {
+          for (int x = g.w - g.t; x < g.w; ++x)
+            right[static_cast<std::size_t>(y * g.w + x)] = 255;
+        }
+      }
+      // Eq. 2 in plain loops, first maximum in raster order.
+      int bx = -1;
+      int by = -1;
+      std::int64_t best = -1;
+      for (int y = 0; y + g.t <= g.h; ++y) {
+        for (int x = 0; x + g.t <= g.w; ++x) {
+          std::int64_t c = 0;
+          for (int j = 0; j < g.t; ++j) {
+            for (int i = 0; i < g.t; ++i) {
+              c += std::int64_t{left[static_cast<std::size_t>((fy + j) * g.w + fx + i)]} *
+                   right[static_cast<std::size_t>((y + j) * g.w + x + i)];
+            }
+          }
+          if (c > best) {
+            best = c;
+            bx = x;
+            by = y;
+          }
+        }
+      }
+      if (planted) {
+        EXPECT_EQ(bx, g.w - g.t);
+        EXPECT_EQ(by, g.h - g.t);
+      }
+      for (const VergenceEngine e :
+           {VergenceEngine::kPortable, VergenceEngine::kSse2, VergenceEngine::kAvx2}) {
+        VergenceConfig cfg = eq2_config(e);
+        cfg.width_px = g.w;
+        cfg.height_px = g.h;
+        cfg.template_px = g.t;
+        VergenceCorrelator c(cfg);
+        c.begin_left_frame(0);
+        for (int y = 0; y < g.h; ++y) {
+          c.push_left(YRun{
+              0, y, 0,
+              std::span<const std::uint8_t>(left.data() + y * g.w, static_cast<std::size_t>(g.w))});
+        }
+        c.end_left_frame(true);
+        c.begin_right_frame(1);
+        for (int y = 0; y < g.h; ++y) {
+          c.push_right(YRun{1, y, 0,
+                            std::span<const std::uint8_t>(right.data() + y * g.w,
+                                                          static_cast<std::size_t>(g.w))});
+        }
+        c.end_right_frame(true);
+        ASSERT_TRUE(c.result().has_value());
+        const VergenceResult& r = *c.result();
+        const std::string what = std::to_string(g.w) + "x" + std::to_string(g.h) + " t " +
+                                 std::to_string(g.t) + (planted ? " planted" : " random") +
+                                 " engine " + std::to_string(static_cast<int>(e));
+        EXPECT_EQ(r.x, bx) << what;
+        EXPECT_EQ(r.y, by) << what;
+        EXPECT_EQ(r.correlation, best) << what;
+      }
+    }
+  }
+}
+
 // ---- eq. 1 ------------------------------------------------------------------------------
 
 TEST(VergenceEq1, EqualsPaperFormulaInDoubleAndOpenCvCcoeffNormed) {
