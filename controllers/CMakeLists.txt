@@ -3,12 +3,20 @@
 # (DESIGN.md §1).
 add_library(bunnysim_controllers
   stand/standing_controller.cc
+  tracking/ball_tracker.cc
+  tracking/servo_follower.cc
+  vergence/eye_geometry.cc
+  vergence/vergence_controller.cc
   gait/body_mass.cc
+  gait/compliance_compensation.cc
   gait/leg_kinematics.cc
+  gait/proprioception.cc
   gait/walk_pattern.cc
+  gait/walking_controller.cc
   gait/zmp_preview.cc)
 target_include_directories(bunnysim_controllers PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(bunnysim_controllers PUBLIC bunnysim_core bunnysim_bus bunnysim_model
+                                                  bunnysim_fpga bunnysim_cpu
                                                   Eigen3::Eigen)
 bunnysim_target_defaults(bunnysim_controllers)
 

@@ -28,3 +28,9 @@ bunnysim_add_test(scenes_test SOURCES scenes_test.cc LIBS bunnysim_scene)
 add_test(NAME props.generated_files_are_current
          COMMAND "${Python3_EXECUTABLE}" models/generate_props.py --check
          WORKING_DIRECTORY "${BUNNYSIM_SOURCE_DIR}")
+
+# The vergence loop in a whole scene: convergence and the distance from vergence (issue 6 §4).
+bunnysim_add_test(vergence_test SOURCES vergence_test.cc LIBS bunnysim_scene)
+
+# Ball tracking in a whole scene: a rolling ball kept near the image centre (issue 6 §5).
+bunnysim_add_test(tracking_test SOURCES tracking_test.cc LIBS bunnysim_scene)

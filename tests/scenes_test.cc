@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
@@ -157,6 +158,39 @@ TEST(ScenesTest, StereoLabVergenceEqualsOpenCvMatchTemplateOnRenderedFrames) {
                   m.result.dy);
     }
   }
+}
+
+// A scene whose FPGA design does not fit the EP3C25 is refused when it loads, with the file, the
+// section's line and the stage that needs the most of the missing resource (issue 5 §9): a
+// 64 KiB DMA FIFO is 64 M9K blocks of 1K×9 on its own, the device has 66.
+TEST(ScenesTest, FpgaDesignOverTheDeviceIsRefusedAtLoadNamingTheStage) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "bunnysim_fpga_over_budget.yaml";
+  {
+    std::ofstream out(path);
+    out << "robot:\n  model: " << BUNNYSIM_SOURCE_DIR << "/models/bunny.urdf\n"
+        << "fpga:\n  dma:\n    fifo_bytes: 65536\n";
+  }
+  const auto expect_refused = [](const std::string& what, const std::string& where) {
+    EXPECT_NE(what.find(where), std::string::npos) << what;
+    EXPECT_NE(what.find("EP3C25"), std::string::npos) << what;
+    EXPECT_NE(what.find("M9K blocks"), std::string::npos) << what;
+    EXPECT_NE(what.find("dma_port_0"), std::string::npos) << what;
+  };
+  try {
+    (void)load_scene(path.string());
+    ADD_FAILURE() << "expected a SimError";
+  } catch (const SimError& e) {
+    expect_refused(e.what(), "bunnysim_fpga_over_budget.yaml:3");  // the `fpga` section's line
+  }
+  try {
+    (void)load_scene("scenes/stand.yaml", {"fpga.dma.fifo_bytes=65536"});
+    ADD_FAILURE() << "expected a SimError";
+  } catch (const SimError& e) {
+    expect_refused(e.what(), "--set fpga.dma.fifo_bytes=65536");
+  }
+  std::filesystem::remove(path);
+  EXPECT_NO_THROW((void)load_scene("scenes/stand.yaml", {"fpga.dma.fifo_bytes=8192"}));
 }
 
 // robot.base_motion (docs/scenes.md): the base is carried at a constant velocity, so the left

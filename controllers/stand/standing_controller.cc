@@ -17,6 +17,23 @@ StandingController::StandingController(Simulator& sim, std::string name, BusMast
   tick_.start();
 }
 
+void StandingController::set_goal(std::uint8_t id, std::uint16_t position) {
+  for (DxlIdValue& goal : config_.goal_positions) {
+    if (goal.id == id) {
+      goal.value = position;
+      return;
+    }
+  }
+  fail("set_goal: servo ID " + std::to_string(id) + " is not in the held pose");
+}
+
+std::optional<std::uint16_t> StandingController::goal(std::uint8_t id) const {
+  for (const DxlIdValue& g : config_.goal_positions) {
+    if (g.id == id) return g.value;
+  }
+  return std::nullopt;
+}
+
 void StandingController::tick(std::int64_t edge) {
   if (config_.goal_positions.empty()) return;
   // Goals first, so that torque comes on with the pose already set (no jump to a stale goal).

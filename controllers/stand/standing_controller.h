@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,13 @@ class StandingController : public Component {
  public:
   StandingController(Simulator& sim, std::string name, BusMaster& master,
                      StandingControllerConfig config);
+
+  /// Replaces the goal of servo `id` (AX-12 units, 0..1023) from the next SYNC_WRITE on: how
+  /// other software (the ball tracker's neck) moves a joint of the held pose. Throws SimError
+  /// for an ID the pose does not hold.
+  void set_goal(std::uint8_t id, std::uint16_t position);
+  /// The goal of servo `id` in the held pose (nullopt when it holds none).
+  [[nodiscard]] std::optional<std::uint16_t> goal(std::uint8_t id) const;
 
   /// SYNC_WRITE packets sent so far (torque enable included).
   [[nodiscard]] std::int64_t packets_sent() const { return packets_sent_; }

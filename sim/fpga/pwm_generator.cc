@@ -78,6 +78,12 @@ const PwmPulse& PwmGenerator::pulse(int channel) const {
   return channels_[static_cast<std::size_t>(channel)].active;
 }
 
+std::int32_t PwmGenerator::register_counts(int channel) const {
+  check_channel(channel, "register_counts");
+  const Channel& c = channels_[static_cast<std::size_t>(channel)];
+  return c.pending ? c.pending_counts : c.active.counts;
+}
+
 void PwmGenerator::advance_to(Tick tick) {
   if (tick <= last_tick_) return;  // already there
   last_tick_ = tick;

@@ -107,6 +107,9 @@ class PwmGenerator {
   [[nodiscard]] std::int64_t current_frame() const { return frame_; }
   /// The pulse `channel` outputs in the current frame.
   [[nodiscard]] const PwmPulse& pulse(int channel) const;
+  /// The register's value as a processor reads it back: the last write (latched or not), else
+  /// the pulse on the line.
+  [[nodiscard]] std::int32_t register_counts(int channel) const;
   /// Writes dropped because the source did not own the channel.
   [[nodiscard]] std::int64_t rejected_writes() const { return rejected_writes_; }
 

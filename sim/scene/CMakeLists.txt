@@ -7,7 +7,7 @@ add_library(bunnysim_scene
   yaml_tree.cc)
 target_link_libraries(bunnysim_scene
   PUBLIC bunnysim_core bunnysim_model bunnysim_physics bunnysim_actuators bunnysim_bus bunnysim_sensors
-         bunnysim_fpga bunnysim_controllers Eigen3::Eigen
+         bunnysim_fpga bunnysim_cpu bunnysim_controllers Eigen3::Eigen
   PRIVATE yaml-cpp)
 bunnysim_target_defaults(bunnysim_scene)
 

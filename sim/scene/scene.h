@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "controllers/tracking/ball_tracker.h"
+#include "controllers/vergence/vergence_controller.h"
 #include "sim/core/time.h"
+#include "sim/cpu/processor_card.h"
 #include "sim/fpga/fpga_config.h"
 #include "sim/fpga/gaze_loop.h"
 #include "sim/physics/physics_config.h"
@@ -24,13 +27,36 @@ struct PdConfig {
   double max_torque_Nm = 0.0;
 };
 
+/// One entry of robot.walk.commands: from `start` until the next entry, the walking controller
+/// asks its gait for this velocity (body frame: x forward, y left, z up), or to stand.
+struct WalkCommandConfig {
+  Tick start = 0;
+  double vx_m_s = 0.0;
+  double vy_m_s = 0.0;
+  double wz_rad_s = 0.0;  ///< the scene gives degrees per second
+  bool walk = true;       ///< false: stop and stand (the velocities are then unused)
+};
+
+/// robot.walk: the walking controller's command schedule and the gait parameters it exposes
+/// (docs/scenes.md; the rest are the gait's defaults, docs/gait.md).
+struct WalkConfig {
+  std::vector<WalkCommandConfig> commands;  ///< in time order
+  double step_period_s = 0.5;               ///< one footstep (double + single support)
+  double double_support_ratio = 0.2;
+  double foot_lift_m = 0.025;     ///< swing foot apex
+  double torso_height_m = 0.345;  ///< torso origin above the ground while walking
+  double crouch_s = 1.0;          ///< from the starting pose into the walking stance
+  int compliance_slope = 32;      ///< AX-12+ compliance slope written to every servo
+};
+
 struct RobotConfig {
   /// What drives the joints: the PD stand-in on every joint, or the servo models (AX-12+ on the
   /// Dynamixel bus for ax12a joints, Titch44 for titch44 joints, the PD stand-in for the rest).
   enum class Actuation { kPd, kServos };
-  /// The robot software that runs (servo actuation only): the standing controller, or nothing
-  /// (an external client on the bus, or the servos left at their power-on state).
-  enum class Controller { kStand, kNone };
+  /// The robot software that runs (servo actuation only): the standing controller, the walking
+  /// controller, or nothing (an external client on the bus, or the servos left at their
+  /// power-on state).
+  enum class Controller { kStand, kWalk, kNone };
   std::string model_path;  ///< URDF, absolute (resolved against the scene file's folder)
   /// Line of `robot.model` in the scene file (0 when it came from --set), so that a model file
   /// that cannot be read can be reported at the scene line that names it.
@@ -48,6 +74,7 @@ struct RobotConfig {
   PdConfig pd;
   Actuation actuation = Actuation::kPd;
   Controller controller = Controller::kStand;
+  WalkConfig walk;                     ///< robot.walk (used by controller: walk)
   double supply_voltage_V = 11.1;      ///< battery voltage at the servos (3S LiPo nominal)
   double supply_resistance_ohm = 0.0;  ///< source resistance: the supply sags with current
 };
@@ -76,6 +103,18 @@ struct RecordConfig {
   VideoConfig video;
 };
 
+/// The default card cage: the paper's robot, an OMAP3530 for vision and an XScale PXA270 for
+/// motion.
+inline std::vector<ProcessorCardConfig> default_processor_cards() {
+  ProcessorCardConfig vision;
+  vision.name = "vision";
+  vision.kind = ProcessorKind::kOmap3530;
+  ProcessorCardConfig motion;
+  motion.name = "motion";
+  motion.kind = ProcessorKind::kPxa270;
+  return {vision, motion};
+}
+
 struct Scene {
   std::string source_path;  ///< the scene file as given
   std::string name;         ///< file stem, e.g. "stand"
@@ -94,6 +133,12 @@ struct Scene {
   /// The skull FPGA (fpga.*) and its gaze stabiliser (vor.*).
   FpgaConfig fpga;
   VorConfig vor;
+  /// The card cage (processors.*): the robot's software runs on these cards.
+  std::vector<ProcessorCardConfig> processors = default_processor_cards();
+  /// The vergence loop (vergence.*).
+  VergenceControllerConfig vergence;
+  /// Ball tracking (tracking.*).
+  BallTrackerConfig tracking;
   RecordConfig record;
   /// The --set overrides applied, in order, as "key.path=value".
   std::vector<std::string> overrides;

@@ -83,10 +83,29 @@ void attach_actuators(const Scene& scene, const std::vector<double>& q0, BuiltSc
     built.controller_port = &sim.add<BusMaster>("controller_port", *built.bus);
     built.controller =
         &sim.add<StandingController>("stand_controller", *built.controller_port, std::move(stand));
+  } else if (scene.robot.controller == RobotConfig::Controller::kWalk) {
+    built.controller_port = &sim.add<BusMaster>("controller_port", *built.bus);
+    built.walk_controller =
+        &sim.add<WalkingController>("walk_controller", *built.controller_port, built.model,
+                                    walking_controller_config(scene.robot.walk));
   }
 }
 
 }  // namespace
+
+WalkingControllerConfig walking_controller_config(const WalkConfig& walk) {
+  WalkingControllerConfig config;
+  config.params.step_period_s = walk.step_period_s;
+  config.params.double_support_ratio = walk.double_support_ratio;
+  config.params.foot_lift_m = walk.foot_lift_m;
+  config.params.torso_height_m = walk.torso_height_m;
+  config.crouch_s = walk.crouch_s;
+  config.servo.compliance_slope = static_cast<std::uint8_t>(walk.compliance_slope);
+  for (const WalkCommandConfig& c : walk.commands) {
+    config.schedule.push_back({c.start, WalkCommand{c.vx_m_s, c.vy_m_s, c.wz_rad_s, c.walk}});
+  }
+  return config;
+}
 
 std::vector<double> initial_joint_positions(const Scene& scene, const RobotModel& model,
                                             RandomStream& rng) {
@@ -181,6 +200,47 @@ void attach_cameras(BuiltScene& built) {
       built.fpga->connect(*built.cameras);
     }
   }
+  if (scene.vergence.enabled) {
+    if (built.fpga == nullptr || built.gaze == nullptr) {
+      ErrorContext where;
+      where.file = scene.source_path;
+      throw SimError(
+          "vergence.enabled: the vergence loop needs the eye cameras (cameras.enabled: "
+          "true), the FPGA (fpga.enabled: true) and the eye servos (robot.actuation: "
+          "servos)",
+          where);
+    }
+    ProcessorCard* card = nullptr;
+    for (ProcessorCard* c : built.processors) {
+      if (c->name() == scene.vergence.card) card = c;
+    }
+    built.vergence = &built.sim->add<VergenceController>(
+        "vergence_controller", built.model, built.fpga->port(1), *built.gaze, card, scene.vergence);
+  }
+  if (scene.tracking.enabled) {
+    if (built.fpga == nullptr || built.gaze == nullptr) {
+      ErrorContext where;
+      where.file = scene.source_path;
+      throw SimError(
+          "tracking.enabled: ball tracking needs the eye cameras (cameras.enabled: "
+          "true), the FPGA (fpga.enabled: true) and the eye servos (robot.actuation: "
+          "servos)",
+          where);
+    }
+    ProcessorCard* card = nullptr;
+    for (ProcessorCard* c : built.processors) {
+      if (c->name() == scene.tracking.card) card = c;
+    }
+    int class_index = 0;
+    for (std::size_t i = 0; i < scene.fpga.blob_classes.size(); ++i) {
+      if (scene.fpga.blob_classes[i].name == scene.tracking.blob_class) {
+        class_index = static_cast<int>(i);
+      }
+    }
+    built.tracker =
+        &built.sim->add<BallTracker>("ball_tracker", built.model, built.fpga->port(0), *built.gaze,
+                                     built.controller, card, class_index, scene.tracking);
+  }
   if (scene.observer.enabled) {
     built.observer =
         &built.sim->add<ObserverCamera>("observer", *built.physics, *built.visuals, scene.observer);
@@ -215,6 +275,9 @@ std::unique_ptr<BuiltScene> build_scene(const Scene& scene) {
     built->accelerometer =
         &sim.add<SkullAccelerometer>("skull_accelerometer", *built->physics, model);
     built->accelerometer->start();
+  }
+  for (const ProcessorCardConfig& card : scene.processors) {
+    built->processors.push_back(&sim.add<ProcessorCard>(card.name, card));
   }
   const bool has_titch44 = std::any_of(built->pwm_servos.begin(), built->pwm_servos.end(),
                                        [](const Titch44Servo* s) { return s != nullptr; });

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "controllers/gait/walking_controller.h"
 #include "controllers/stand/standing_controller.h"
 #include "sim/actuators/pd_actuator.h"
 #include "sim/bus/bus_master.h"
@@ -41,10 +42,11 @@ struct BuiltScene {
   std::unique_ptr<Simulator> sim;
   PhysicsWorld* physics = nullptr;  ///< owned by `sim`
   // Servo actuation only (all owned by `sim`; null otherwise):
-  DynamixelBus* bus = nullptr;               ///< the AX-12+ bus
-  BusMaster* controller_port = nullptr;      ///< the controllers' serial port on it
-  StandingController* controller = nullptr;  ///< robot.controller: stand
-  CameraRig* cameras = nullptr;              ///< owned by `sim`; see attach_cameras()
+  DynamixelBus* bus = nullptr;                   ///< the AX-12+ bus
+  BusMaster* controller_port = nullptr;          ///< the controllers' serial port on it
+  StandingController* controller = nullptr;      ///< robot.controller: stand
+  WalkingController* walk_controller = nullptr;  ///< robot.controller: walk
+  CameraRig* cameras = nullptr;                  ///< owned by `sim`; see attach_cameras()
   /// The MXD2020E in the skull, when the model has a `skull_accelerometer` (owned by `sim`).
   SkullAccelerometer* accelerometer = nullptr;
   /// The observer camera (owned by `sim`) when the scene's observer is enabled and the cameras
@@ -56,6 +58,12 @@ struct BuiltScene {
   FpgaGazeLoop* gaze = nullptr;
   /// The FPGA's video pipeline (owned by `sim`) when fpga.enabled and the eye cameras run.
   FpgaVideoPipeline* fpga = nullptr;
+  /// The card cage (owned by `sim`), in the scene's order.
+  std::vector<ProcessorCard*> processors;
+  /// The vergence loop (owned by `sim`) when vergence.enabled.
+  VergenceController* vergence = nullptr;
+  /// Ball tracking (owned by `sim`) when tracking.enabled.
+  BallTracker* tracker = nullptr;
 };
 
 /// Whether the eye cameras' frame clock runs in a run of `scene`: when cameras.enabled, or when
@@ -79,6 +87,10 @@ void attach_cameras(BuiltScene& built);
 
 /// The field's markings as the renderer draws them, from the scene's field section.
 FieldMarkings field_markings(const FieldConfig& field);
+
+/// The walking controller's configuration for the scene's robot.walk section: its commands and
+/// exposed gait parameters over the gait's defaults.
+WalkingControllerConfig walking_controller_config(const WalkConfig& walk);
 
 /// The initial joint positions the scene asks for, in movable_joints() order, with the
 /// scene's initial noise drawn from `rng`. Throws SimError as build_scene does.

@@ -36,7 +36,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The keys of each section, in the order docs/scenes.md lists them.
 const Keys kTopKeys = {"seed",     "duration_s", "robot", "physics", "cameras",
-                       "observer", "world",      "fpga",  "vor",     "record"};
+                       "observer", "world",      "fpga",  "vor",     "processors",
+                       "vergence", "tracking",   "record"};
 const Keys kFpgaKeys = {"enabled",        "fidelity",       "stream_format",
                         "core_clock_mhz", "cdc_fifo_bytes", "correlator_fifo_px",
                         "blob_classes",   "vergence",       "dma"};
@@ -44,11 +45,24 @@ const Keys kFpgaVergenceKeys = {"method", "template_px", "jitter"};
 const Keys kFpgaJitterKeys = {"enabled", "max_dx_px", "max_dy_px", "probability"};
 const Keys kFpgaDmaKeys = {"bandwidth_MB_s", "fifo_bytes"};
 const Keys kBlobClassKeys = {"y", "u", "v"};
+const Keys kProcessorKeys = {"kind", "queue_depth", "busy"};
+const Keys kTrackingKeys = {"enabled",       "card",      "blob_class",  "min_pixels",
+                            "eye_gain",      "neck_gain", "lost_frames", "scan_speed_deg_s",
+                            "scan_range_deg"};
+const Keys kVergenceKeys = {"enabled", "card", "gain", "deadband_px", "vertical"};
 const Keys kVorKeys = {"enabled", "gain_counts_per_deg", "y_d_counts", "g_offset_counts",
                        "calibrate_s"};
 const Keys kRobotKeys = {
-    "model",     "pose",       "joints_deg",       "initial_joint_noise_deg", "pd",
-    "actuation", "controller", "supply_voltage_V", "supply_resistance_ohm",   "base_motion"};
+    "model",      "pose", "joints_deg",       "initial_joint_noise_deg", "pd",         "actuation",
+    "controller", "walk", "supply_voltage_V", "supply_resistance_ohm",   "base_motion"};
+const Keys kWalkKeys = {"commands",       "step_period_s", "double_support_ratio", "foot_lift_m",
+                        "torso_height_m", "crouch_s",      "compliance_slope"};
+const Keys kWalkCommandKeys = {"t_s", "vx_m_s", "vy_m_s", "wz_deg_s", "walk"};
+/// The gait's command limits (WalkParams in controllers/gait/walk_pattern.h, docs/gait.md): a
+/// command beyond them would be clamped silently, so the loader refuses it.
+constexpr double kWalkVxMaxMPerS = 0.10;
+constexpr double kWalkVyMaxMPerS = 0.05;
+constexpr double kWalkWzMaxDegPerS = 0.4 * 180.0 / 3.14159265358979323846;
 const Keys kBaseMotionKeys = {"enabled", "velocity_m_s", "start_s", "stop_s"};
 /// Fastest trolley: robot.base_motion.velocity_m_s is at most this (a brisk walk is 2 m/s).
 constexpr double kMaxBaseSpeedMPerS = 5.0;
@@ -224,6 +238,9 @@ class Reader {
     read_world(top, scene);
     read_fpga(top, scene);
     read_vor(top, scene);
+    read_processors(top, scene);
+    read_vergence(top, scene);
+    read_tracking(top, scene);
     read_record(top, scene);
     return scene;
   }
@@ -557,11 +574,70 @@ class Reader {
     using Controller = RobotConfig::Controller;
     opt_choice(robot, "actuation", "robot.actuation", "actuation",
                {{"pd", Actuation::kPd}, {"servos", Actuation::kServos}}, config.actuation);
-    opt_choice(robot, "controller", "robot.controller", "controller",
-               {{"stand", Controller::kStand}, {"none", Controller::kNone}}, config.controller);
+    opt_choice(
+        robot, "controller", "robot.controller", "controller",
+        {{"stand", Controller::kStand}, {"walk", Controller::kWalk}, {"none", Controller::kNone}},
+        config.controller);
+    if (config.controller == Controller::kWalk && config.actuation != Actuation::kServos) {
+      fail(robot.origin_of("controller"),
+           "robot.controller: walk needs robot.actuation: servos (the walking controller drives "
+           "the AX-12+ models over the Dynamixel bus)");
+    }
+    read_walk(robot, config.walk);
     opt_number(robot, "supply_voltage_V", closed(6, 14), config.supply_voltage_V);
     opt_number(robot, "supply_resistance_ohm", closed(0, 10), config.supply_resistance_ohm);
     read_base_motion(robot, placement.base_motion);
+  }
+
+  /// robot.walk: the walking controller's command schedule and gait parameters.
+  void read_walk(const Section& robot, WalkConfig& walk) const {
+    const Section s = section(robot, "walk", kWalkKeys);
+    opt_number(s, "step_period_s", closed(0.2, 2.0), walk.step_period_s);
+    opt_number(s, "double_support_ratio", closed(0.05, 0.5), walk.double_support_ratio);
+    opt_number(s, "foot_lift_m", closed(0.0, 0.06), walk.foot_lift_m);
+    opt_number(s, "torso_height_m", closed(0.30, 0.365), walk.torso_height_m);
+    opt_number(s, "crouch_s", closed(0.1, 10.0), walk.crouch_s);
+    opt_int(s, "compliance_slope", 2, 254, walk.compliance_slope);
+
+    const YamlEntry* commands = s.entry("commands");
+    if (commands == nullptr || commands->value.kind == Kind::kNull) return;
+    const std::string expected =
+        "expected a sequence of commands, each a mapping { t_s, vx_m_s, vy_m_s, wz_deg_s, walk }";
+    if (commands->value.kind != Kind::kSequence) {
+      fail(commands->value.origin,
+           "robot.walk.commands: " + expected + ", got " + describe_node(commands->value));
+    }
+    walk.commands.clear();
+    for (std::size_t i = 0; i < commands->value.items.size(); ++i) {
+      const YamlNode& item = commands->value.items[i];
+      const std::string path = "robot.walk.commands." + std::to_string(i);
+      if (item.kind != Kind::kMap) {
+        fail(item.origin, path + ": " + expected + ", got " + describe_node(item));
+      }
+      check_keys(item, path, kWalkCommandKeys);
+      Section c;
+      c.map = &item;
+      c.path = path;
+      c.origin = item.origin;
+      c.present = true;
+      const YamlNode* t = c.get("t_s");
+      if (t == nullptr) {
+        fail(item.origin, path + ": missing key 't_s' (the time the command starts, in s)");
+      }
+      WalkCommandConfig command;
+      const double t_s = number(*t, path + ".t_s", closed(0, 1e6));
+      command.start = start_ticks(*t, path + ".t_s", t_s);
+      if (!walk.commands.empty() && command.start <= walk.commands.back().start) {
+        fail(t->origin, path + ".t_s: " + t->text + " s is not after the previous command's " +
+                            format_number(seconds_from_ticks(walk.commands.back().start)) +
+                            " s; commands are given in time order");
+      }
+      opt_number(c, "vx_m_s", closed(-kWalkVxMaxMPerS, kWalkVxMaxMPerS), command.vx_m_s);
+      opt_number(c, "vy_m_s", closed(-kWalkVyMaxMPerS, kWalkVyMaxMPerS), command.vy_m_s);
+      opt_degrees(c, "wz_deg_s", closed(-kWalkWzMaxDegPerS, kWalkWzMaxDegPerS), command.wz_rad_s);
+      opt_bool(c, "walk", command.walk);
+      walk.commands.push_back(command);
+    }
   }
 
   /// robot.base_motion: the robot carried at a constant velocity (giving the section enables it).
@@ -777,6 +853,110 @@ class Reader {
       fail(node->origin, path + ": lo " + std::to_string(a) + " is above hi " + std::to_string(b));
     lo = static_cast<std::uint8_t>(a);
     hi = static_cast<std::uint8_t>(b);
+  }
+
+  void read_processors(const Section& top, Scene& scene) const {
+    const YamlEntry* cards = top.entry("processors");
+    if (cards == nullptr || cards->value.kind == Kind::kNull) return;
+    if (cards->value.kind != Kind::kMap || cards->value.entries.empty()) {
+      fail(cards->value.origin,
+           "processors: expected a mapping of card names to cards "
+           "({ vision: { kind: omap3530 } }), got " +
+               describe_node(cards->value));
+    }
+    scene.processors.clear();
+    for (const YamlEntry& c : cards->value.entries) {
+      const std::string path = "processors." + c.key;
+      Section card;
+      card.path = path;
+      card.origin = c.key_origin;
+      card.present = true;
+      if (c.value.kind != Kind::kMap) {
+        fail(c.value.origin, path +
+                                 ": expected { kind: pxa270|pxa320|omap3530|laptop, "
+                                 "queue_depth: n, busy: queue|drop }, got " +
+                                 describe_node(c.value));
+      }
+      check_keys(c.value, path, kProcessorKeys);
+      card.map = &c.value;
+      ProcessorCardConfig config;
+      config.name = c.key;
+      if (const YamlNode* node = card.get("kind")) {
+        try {
+          config.kind = processor_kind_from_name(string(*node, path + ".kind"));
+        } catch (const SimError& e) {
+          fail(node->origin, path + ".kind: " + e.message());
+        }
+      }
+      opt_int(card, "queue_depth", 0, 1000, config.queue_depth);
+      if (const YamlNode* node = card.get("busy")) {
+        try {
+          config.busy_policy = busy_policy_from_name(string(*node, path + ".busy"));
+        } catch (const SimError& e) {
+          fail(node->origin, path + ".busy: " + e.message());
+        }
+      }
+      scene.processors.push_back(config);
+    }
+  }
+
+  void read_tracking(const Section& top, Scene& scene) const {
+    const Section tracking = section(top, "tracking", kTrackingKeys);
+    BallTrackerConfig& t = scene.tracking;
+    opt_bool(tracking, "enabled", t.enabled);
+    if (const YamlNode* node = tracking.get("card")) t.card = string(*node, "tracking.card");
+    if (const YamlNode* node = tracking.get("blob_class")) {
+      t.blob_class = string(*node, "tracking.blob_class");
+    }
+    opt_int(tracking, "min_pixels", 1, 100'000, t.min_pixels);
+    opt_number(tracking, "eye_gain", left_open(0, 2), t.eye_gain);
+    opt_number(tracking, "neck_gain", closed(0, 1), t.neck_gain);
+    opt_int(tracking, "lost_frames", 1, 1000, t.lost_frames);
+    opt_number(tracking, "scan_speed_deg_s", left_open(0, 600), t.scan_speed_deg_s);
+    opt_number(tracking, "scan_range_deg", left_open(0, 90), t.scan_range_deg);
+    check_card(tracking, "tracking.card", t.card, scene);
+    const bool known = std::any_of(scene.fpga.blob_classes.begin(), scene.fpga.blob_classes.end(),
+                                   [&](const BlobClass& c) { return c.name == t.blob_class; });
+    if (!known) {
+      std::string names;
+      for (const BlobClass& c : scene.fpga.blob_classes)
+        names += (names.empty() ? "" : ", ") + c.name;
+      fail(tracking.origin_of("blob_class"), "tracking.blob_class: '" + t.blob_class +
+                                                 "' is not one of fpga.blob_classes (" + names +
+                                                 ")");
+    }
+  }
+
+  /// A `card` key must name a card of `processors`.
+  void check_card(const Section& s, const std::string& path, const std::string& card,
+                  const Scene& scene) const {
+    const bool known = std::any_of(scene.processors.begin(), scene.processors.end(),
+                                   [&](const ProcessorCardConfig& c) { return c.name == card; });
+    if (known) return;
+    std::string names;
+    for (const ProcessorCardConfig& c : scene.processors)
+      names += (names.empty() ? "" : ", ") + c.name;
+    fail(s.origin_of("card"),
+         path + ": '" + card + "' is not a card of processors (" + names + ")");
+  }
+
+  void read_vergence(const Section& top, Scene& scene) const {
+    const Section verg = section(top, "vergence", kVergenceKeys);
+    VergenceControllerConfig& v = scene.vergence;
+    opt_bool(verg, "enabled", v.enabled);
+    if (const YamlNode* node = verg.get("card")) v.card = string(*node, "vergence.card");
+    opt_number(verg, "gain", left_open(0, 2), v.gain);
+    opt_number(verg, "deadband_px", closed(0, 20), v.deadband_px);
+    opt_bool(verg, "vertical", v.vertical);
+    const bool known = std::any_of(scene.processors.begin(), scene.processors.end(),
+                                   [&](const ProcessorCardConfig& c) { return c.name == v.card; });
+    if (!known) {
+      std::string names;
+      for (const ProcessorCardConfig& c : scene.processors)
+        names += (names.empty() ? "" : ", ") + c.name;
+      fail(verg.origin_of("card"),
+           "vergence.card: '" + v.card + "' is not a card of processors (" + names + ")");
+    }
   }
 
   void read_vor(const Section& top, Scene& scene) const {

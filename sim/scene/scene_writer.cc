@@ -207,8 +207,28 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(4, "max_torque_Nm: " + format_number(robot.pd.max_torque_Nm));
   put(2, std::string("actuation: ") +
              (robot.actuation == RobotConfig::Actuation::kServos ? "servos" : "pd"));
-  put(2, std::string("controller: ") +
-             (robot.controller == RobotConfig::Controller::kNone ? "none" : "stand"));
+  put(2, std::string("controller: ") + (robot.controller == RobotConfig::Controller::kNone ? "none"
+                                        : robot.controller == RobotConfig::Controller::kWalk
+                                            ? "walk"
+                                            : "stand"));
+  const WalkConfig& walk = robot.walk;
+  put(2, "walk:");
+  if (walk.commands.empty()) {
+    put(4, "commands: []");
+  } else {
+    put(4, "commands:");
+    for (const WalkCommandConfig& c : walk.commands) {
+      put(6, "- { t_s: " + (c.start == 0 ? std::string("0") : seconds(c.start)) +
+                 ", vx_m_s: " + format_number(c.vx_m_s) + ", vy_m_s: " + format_number(c.vy_m_s) +
+                 ", wz_deg_s: " + degrees(c.wz_rad_s) + ", walk: " + boolean(c.walk) + " }");
+    }
+  }
+  put(4, "step_period_s: " + format_number(walk.step_period_s));
+  put(4, "double_support_ratio: " + format_number(walk.double_support_ratio));
+  put(4, "foot_lift_m: " + format_number(walk.foot_lift_m));
+  put(4, "torso_height_m: " + format_number(walk.torso_height_m));
+  put(4, "crouch_s: " + format_number(walk.crouch_s));
+  put(4, "compliance_slope: " + std::to_string(walk.compliance_slope));
   put(2, "supply_voltage_V: " + format_number(robot.supply_voltage_V));
   put(2, "supply_resistance_ohm: " + format_number(robot.supply_resistance_ohm));
   const BaseMotion& motion = placement.base_motion;
@@ -417,6 +437,36 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "g_offset_counts: " +
              (vor.g_offset_counts ? std::to_string(*vor.g_offset_counts) : std::string("null")));
   put(2, "calibrate_s: " + format_number(seconds_from_ticks(vor.calibrate)));
+
+  // Processors.
+  put(0, "processors:");
+  for (const ProcessorCardConfig& card : scene.processors) {
+    put(2, card.name + ": {kind: " + std::string(processor_kind_name(card.kind)) +
+               ", queue_depth: " + std::to_string(card.queue_depth) +
+               ", busy: " + std::string(busy_policy_name(card.busy_policy)) + "}");
+  }
+
+  // Vergence loop.
+  const VergenceControllerConfig& vergence = scene.vergence;
+  put(0, "vergence:");
+  put(2, "enabled: " + boolean(vergence.enabled));
+  put(2, "card: " + vergence.card);
+  put(2, "gain: " + format_number(vergence.gain));
+  put(2, "deadband_px: " + format_number(vergence.deadband_px));
+  put(2, "vertical: " + boolean(vergence.vertical));
+
+  // Ball tracking.
+  const BallTrackerConfig& tracking = scene.tracking;
+  put(0, "tracking:");
+  put(2, "enabled: " + boolean(tracking.enabled));
+  put(2, "card: " + tracking.card);
+  put(2, "blob_class: " + tracking.blob_class);
+  put(2, "min_pixels: " + std::to_string(tracking.min_pixels));
+  put(2, "eye_gain: " + format_number(tracking.eye_gain));
+  put(2, "neck_gain: " + format_number(tracking.neck_gain));
+  put(2, "lost_frames: " + std::to_string(tracking.lost_frames));
+  put(2, "scan_speed_deg_s: " + format_number(tracking.scan_speed_deg_s));
+  put(2, "scan_range_deg: " + format_number(tracking.scan_range_deg));
 
   // Record.
   const RecordConfig& record = scene.record;

@@ -1,0 +1,97 @@
+// The vergence loop (paper §II.B; docs/vor.md, "Vergence"): the right (slave) eye is steered
+// from the FPGA's vergence result so that it fixates what the left (master) eye fixates; the
+// distance to the fixated object follows from the two eyes' angles and their baseline.
+//
+// Inputs:  VergenceMessage on a DMA port (dx, dy in the 320×240 image: where the left fovea's
+//          content is in the right image, relative to the fovea's place); the FPGA's PWM
+//          registers (the pulses this software wrote, read back at start).
+// Outputs: the right eye's pan pulse and tilt (its PWM register, or y_d of the gaze stabiliser
+//          when the VOR drives the tilts), published when the task's compute time on its
+//          processor card has passed; the distance estimate.
+//
+// Law (move and wait; the robot's software knows its servo from the paper and its datasheet:
+// 60°/s, a deadband of 5 µs, i.e. 3 PWM counts): a result whose right frame was captured after
+// the last move has settled gives the turn that centres the disparity,
+// δ_pan = atan(dx/f)/pan_gain_x, δ_tilt = atan(dy/f)/tilt_gain_y (EyeGeometry; f the sub-sampled
+// focal length), times `gain`, as a whole number of counts from the eye's present command.
+// A move of at least the deadband is written as it is; a smaller one (the servo would ignore
+// it) goes by a detour: 4 counts beyond the target for one PWM frame, then the target. The move
+// has settled 20 ms (the PWM frame) + its size / 60°/s + 30 ms (the servo's own response) after
+// it is latched; results of frames captured earlier are not used. So the eye always sits on a
+// known count, and the distance is computed from that count plus the residual disparity.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "controllers/vergence/eye_geometry.h"
+#include "sim/core/component.h"
+#include "sim/core/event.h"
+#include "sim/cpu/processor_card.h"
+#include "sim/fpga/dma_port.h"
+#include "sim/fpga/gaze_loop.h"
+
+namespace bunnysim {
+
+/// The scene's `vergence` section (docs/scenes.md).
+struct VergenceControllerConfig {
+  bool enabled = false;            ///< run the loop (needs the eye cameras and the FPGA)
+  std::string card = "vision";     ///< the processor card it runs on
+  double gain = 0.5;               ///< fraction of the measured error corrected per result
+  double deadband_px = 0.0;        ///< |d| ≤ this: no correction
+  bool vertical = true;            ///< steer the tilt too (dy)
+  double servo_slew_deg_s = 60.0;  ///< the Titch44's slew rate (the paper)
+  int servo_deadband_counts = 3;   ///< its 5 µs deadband in counts of 1/540 ms, rounded up
+  /// With eq. 1 (the score is the correlation coefficient): results below this are not trusted
+  /// (no match of the fovea in the right image); ignored for eq. 2, whose score is not scaled.
+  double min_score = 0.7;
+  /// Results of frames captured before this are not used (the robot settles after power-on).
+  Tick start = 300 * kTicksPerMillisecond;
+};
+
+class VergenceController : public Component {
+ public:
+  /// Steers the right eye from `port`'s vergence results, computing on `card` (null: the
+  /// results are applied at once, for tests of the loop alone).
+  VergenceController(Simulator& sim, std::string name, const RobotModel& model, DmaPort& port,
+                     FpgaGazeLoop& fpga, ProcessorCard* card,
+                     const VergenceControllerConfig& config);
+
+  /// Distance to the fixated point from the commanded eye angles (m; infinity when the axes
+  /// do not meet in front), after the last applied result.
+  [[nodiscard]] double distance_m() const { return distance_m_; }
+  /// The last result's disparity (sub-sampled px).
+  [[nodiscard]] int last_dx() const { return last_dx_; }
+  [[nodiscard]] int last_dy() const { return last_dy_; }
+  [[nodiscard]] std::int64_t results_applied() const { return applied_; }
+  /// Results not used because their eq. 1 score was below min_score.
+  [[nodiscard]] std::int64_t results_rejected() const { return rejected_; }
+  /// The commanded right-eye angles (rad).
+  [[nodiscard]] double right_pan_rad() const;
+  [[nodiscard]] double right_tilt_rad() const;
+
+ private:
+  void on_result(const VergenceMessage& m);
+  void apply(int dx, int dy);
+  /// Writes one axis's command (pan: PWM; tilt: PWM or y_d).
+  void write_axis(int axis, std::int32_t counts);
+  void finish_detour();
+
+  EyeGeometry eyes_;
+  FpgaGazeLoop& fpga_;
+  ProcessorCard* card_;
+  TaskId task_ = -1;
+  VergenceControllerConfig config_;
+  double focal_px_;                                  // sub-sampled
+  std::array<std::int32_t, 2> counts_{1080, 1080};   // right pan, tilt (pulse, or y_d with VOR)
+  std::array<std::int32_t, 2> detour_target_{0, 0};  // 0: no detour under way
+  Tick settled_at_ = 0;  // results of frames captured before this are not used
+  Event detour_event_;
+  double distance_m_ = 0.0;
+  int last_dx_ = 0;
+  int last_dy_ = 0;
+  std::int64_t applied_ = 0;
+  std::int64_t rejected_ = 0;
+};
+
+}  // namespace bunnysim
