@@ -34,3 +34,6 @@ bunnysim_add_test(vergence_test SOURCES vergence_test.cc LIBS bunnysim_scene)
 
 # Ball tracking in a whole scene: a rolling ball kept near the image centre (issue 6 §5).
 bunnysim_add_test(tracking_test SOURCES tracking_test.cc LIBS bunnysim_scene)
+
+# The ground-truth gaze metrics on a standing robot (issue 6 §6).
+bunnysim_add_test(metrics_test SOURCES metrics_test.cc LIBS bunnysim_scene bunnysim_record)

@@ -10,6 +10,7 @@ add_custom_target(bunnysim_version
 add_library(bunnysim_app
   check_command.cc
   fpga_outputs.cc
+  gaze_outputs.cc
   progress.cc
   realtime_pacer.cc
   run_command.cc

@@ -12,6 +12,7 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/fpga_outputs.h"
+#include "sim/app/gaze_outputs.h"
 #include "sim/app/realtime_pacer.h"
 #include "sim/app/signals.h"
 #include "sim/app/version.h"
@@ -247,11 +248,13 @@ int run_command(const RunOptions& options) {
   const TrajectoryRecorder* recorder = nullptr;
   std::unique_ptr<RunVideos> videos;
   std::unique_ptr<FpgaRunOutputs> fpga_outputs;
+  std::unique_ptr<GazeRunOutputs> gaze_outputs;
   const auto wall_start = std::chrono::steady_clock::now();
   try {
     recorder = &sim.add<TrajectoryRecorder>("recorder", *built->physics, &*folder, rates);
     videos = std::make_unique<RunVideos>(*built, *folder);
     fpga_outputs = std::make_unique<FpgaRunOutputs>(*built, *folder);
+    gaze_outputs = std::make_unique<GazeRunOutputs>(*built);
     std::unique_ptr<RealtimePacer> pacer;
     if (pty || options.realtime) {
       pacer = std::make_unique<RealtimePacer>(sim.now());
@@ -309,6 +312,7 @@ int run_command(const RunOptions& options) {
     }
   }
   try {
+    if (recorder != nullptr && gaze_outputs) gaze_outputs->write(*folder, *recorder);
     if (recorder != nullptr) {
       folder->write_json("summary.json", summary_json(*built, *recorder, videos.get(), status,
                                                       error_message, wall_s));

@@ -6,6 +6,8 @@ add_library(bunnysim_record
   atomic_file.cc
   csv_writer.cc
   file_io.cc
+  gaze_metrics.cc
+  line_plot.cc
   number_format.cc
   run_folder.cc
   sha256.cc
@@ -14,7 +16,7 @@ add_library(bunnysim_record
 target_include_directories(bunnysim_record PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(bunnysim_record
   PUBLIC bunnysim_core bunnysim_physics nlohmann_json::nlohmann_json opencv_core opencv_videoio
-  PRIVATE OpenSSL::Crypto opencv_imgproc)
+  PRIVATE OpenSSL::Crypto opencv_imgproc opencv_imgcodecs)
 bunnysim_target_defaults(bunnysim_record)
 
 if(BUNNYSIM_BUILD_TESTS)

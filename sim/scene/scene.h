@@ -14,6 +14,7 @@
 #include "sim/fpga/fpga_config.h"
 #include "sim/fpga/gaze_loop.h"
 #include "sim/physics/physics_config.h"
+#include "sim/record/gaze_metrics.h"
 #include "sim/sensors/camera_config.h"
 #include "sim/sensors/visual_world.h"
 
@@ -139,6 +140,8 @@ struct Scene {
   VergenceControllerConfig vergence;
   /// Ball tracking (tracking.*).
   BallTrackerConfig tracking;
+  /// Ground-truth gaze metrics (metrics.*): metrics.json and plots in the run folder.
+  GazeMetricsConfig metrics;
   RecordConfig record;
   /// The --set overrides applied, in order, as "key.path=value".
   std::vector<std::string> overrides;

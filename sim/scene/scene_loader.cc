@@ -35,9 +35,9 @@ using Kind = YamlNode::Kind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The keys of each section, in the order docs/scenes.md lists them.
-const Keys kTopKeys = {"seed",     "duration_s", "robot", "physics", "cameras",
-                       "observer", "world",      "fpga",  "vor",     "processors",
-                       "vergence", "tracking",   "record"};
+const Keys kTopKeys = {"seed",     "duration_s", "robot",   "physics", "cameras",
+                       "observer", "world",      "fpga",    "vor",     "processors",
+                       "vergence", "tracking",   "metrics", "record"};
 const Keys kFpgaKeys = {"enabled",        "fidelity",       "stream_format",
                         "core_clock_mhz", "cdc_fifo_bytes", "correlator_fifo_px",
                         "blob_classes",   "vergence",       "dma"};
@@ -49,6 +49,7 @@ const Keys kProcessorKeys = {"kind", "queue_depth", "busy"};
 const Keys kTrackingKeys = {"enabled",       "card",      "blob_class",  "min_pixels",
                             "eye_gain",      "neck_gain", "lost_frames", "scan_speed_deg_s",
                             "scan_range_deg"};
+const Keys kMetricsKeys = {"gaze_target_m", "start_s", "rate_hz"};
 const Keys kVergenceKeys = {"enabled", "card", "gain", "deadband_px", "vertical"};
 const Keys kVorKeys = {"enabled", "gain_counts_per_deg", "y_d_counts", "g_offset_counts",
                        "calibrate_s"};
@@ -241,6 +242,7 @@ class Reader {
     read_processors(top, scene);
     read_vergence(top, scene);
     read_tracking(top, scene);
+    read_metrics(top, scene);
     read_record(top, scene);
     return scene;
   }
@@ -898,6 +900,19 @@ class Reader {
       }
       scene.processors.push_back(config);
     }
+  }
+
+  void read_metrics(const Section& top, Scene& scene) const {
+    const Section metrics = section(top, "metrics", kMetricsKeys);
+    GazeMetricsConfig& m = scene.metrics;
+    if (const YamlNode* node = metrics.get("gaze_target_m")) {
+      m.enabled = node->kind != Kind::kNull;
+      if (m.enabled) m.target_W = vector3(*node, "metrics.gaze_target_m", closed(-1000, 1000));
+    }
+    if (const YamlNode* node = metrics.get("start_s")) {
+      m.start = ticks(*node, "metrics.start_s", number(*node, "metrics.start_s", closed(0, 1e5)));
+    }
+    opt_number(metrics, "rate_hz", closed(1, 10'000), m.rate_hz);
   }
 
   void read_tracking(const Section& top, Scene& scene) const {

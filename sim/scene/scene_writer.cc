@@ -468,6 +468,13 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "scan_speed_deg_s: " + format_number(tracking.scan_speed_deg_s));
   put(2, "scan_range_deg: " + format_number(tracking.scan_range_deg));
 
+  // Metrics.
+  const GazeMetricsConfig& metrics = scene.metrics;
+  put(0, "metrics:");
+  put(2, "gaze_target_m: " + (metrics.enabled ? sequence(metrics.target_W) : std::string("null")));
+  put(2, "start_s: " + format_number(seconds_from_ticks(metrics.start)));
+  put(2, "rate_hz: " + format_number(metrics.rate_hz));
+
   // Record.
   const RecordConfig& record = scene.record;
   put(0, "record:");
