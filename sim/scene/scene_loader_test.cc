@@ -1203,7 +1203,7 @@ TEST(SceneVisualErrors, UnknownKeyInEachNewSection) {
       {m + "camera: {}\n",
        "unknown top-level key 'camera'; expected one of: seed, duration_s, "
        "robot, physics, cameras, observer, world, fpga, vor, processors, vergence, tracking, "
-       "record (did you mean "
+       "metrics, record (did you mean "
        "'cameras'?)"},
       {m + "world: { objects: [ { name: c, type: box, size_m: [1, 1, 1], textur: a.png } ] }\n",
        "unknown key 'textur' in 'world.objects.c'; a box takes: name, type, position_m, yaw_deg, "
