@@ -26,6 +26,8 @@ robot:
   joints_deg:
     neck_pitch: 29      # head bowed 29 deg (positive looks down; limit 29.8): the ball 0.5 m ahead in view
   initial_joint_noise_deg: 0.2
+  actuation: servos    # AX-12+ on the bus, Titch44 eye servos on the FPGA's PWM (docs/servos.md)
+  controller: stand    # holds the pose; the ball tracker moves the neck through it
 
 physics:
   step_ms: 1
@@ -124,6 +126,11 @@ observer:
   position_m: [-1.6, -1.5, 1.1]
   look_at_m: [0.2, 0.0, 0.25]
   hfov_deg: 60
+
+# The robot's software on its cards (docs/vor.md): the ball tracker follows the orange ball with
+# its eyes and neck, and scans for it when it is lost (walking to it comes with the gait).
+tracking:
+  enabled: true
 
 record:
   video:

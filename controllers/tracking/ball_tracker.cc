@@ -40,7 +40,9 @@ BallTracker::BallTracker(Simulator& sim, std::string name, const RobotModel& mod
     if (joint < 0) fail(std::string("tracking: the robot has no joint ") + kNeck[j]);
     const ActuatorSpec act =
         model.joints()[static_cast<std::size_t>(joint)].actuator.value_or(ActuatorSpec{});
-    neck_[j] = {joint, static_cast<std::uint8_t>(act.bus_id), act.direction, act.zero_offset_rad};
+    const Joint& spec = model.joints()[static_cast<std::size_t>(joint)];
+    neck_[j] = {joint, static_cast<std::uint8_t>(act.bus_id), act.direction, act.zero_offset_rad,
+                spec.lower_rad, spec.upper_rad};
     // The neck starts at the held pose's goal.
     if (neck_controller_ != nullptr) {
       if (const auto units = neck_controller_->goal(neck_[j].id)) {
@@ -173,6 +175,8 @@ void BallTracker::write_eyes() {
 void BallTracker::write_neck() {
   for (std::size_t j = 0; j < 2; ++j) {
     const Neck& n = neck_[j];
+    // Within the joint's limits (the servo's angle limits would refuse the goal).
+    neck_rad_[j] = std::clamp(neck_rad_[j], n.lower_rad, n.upper_rad);
     const double units =
         512.0 + n.direction * (neck_rad_[j] - n.zero_offset_rad) * kAx12UnitsPerRad;
     neck_controller_->set_goal(

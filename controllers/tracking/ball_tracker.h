@@ -18,6 +18,7 @@
 // between ±scan_range at scan_speed (the tilt held) until it is seen again.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "controllers/stand/standing_controller.h"
@@ -66,6 +67,8 @@ class BallTracker : public Component {
     std::uint8_t id = 0;
     int direction = 1;
     double zero_offset_rad = 0.0;
+    double lower_rad = -M_PI;  ///< the joint's limits (URDF)
+    double upper_rad = M_PI;
   };
   void on_blobs(const BlobMessage& m);
   void apply(bool seen, double cx, double cy, Tick capture);
