@@ -165,6 +165,29 @@ bool observer_runs(const Scene& scene) {
   return scene.observer.enabled && scene.record.video.observer;
 }
 
+namespace {
+
+/// The card called `name` (the loader checked that it is one), or null.
+ProcessorCard* find_card(const BuiltScene& built, const std::string& name) {
+  for (ProcessorCard* card : built.processors) {
+    if (card->name() == name) return card;
+  }
+  return nullptr;
+}
+
+/// A loop on the eyes needs the cameras, the FPGA and the eye servos; `what` names it.
+void require_eye_loop(const BuiltScene& built, const std::string& what) {
+  if (built.fpga != nullptr && built.gaze != nullptr) return;
+  ErrorContext where;
+  where.file = built.scene.source_path;
+  throw SimError(what +
+                     " needs the eye cameras (cameras.enabled: true), the FPGA (fpga.enabled: "
+                     "true) and the eye servos (robot.actuation: servos)",
+                 where);
+}
+
+}  // namespace
+
 void attach_cameras(BuiltScene& built) {
   if (built.cameras != nullptr) return;
   const Scene& scene = built.scene;
@@ -201,36 +224,14 @@ void attach_cameras(BuiltScene& built) {
     }
   }
   if (scene.vergence.enabled) {
-    if (built.fpga == nullptr || built.gaze == nullptr) {
-      ErrorContext where;
-      where.file = scene.source_path;
-      throw SimError(
-          "vergence.enabled: the vergence loop needs the eye cameras (cameras.enabled: "
-          "true), the FPGA (fpga.enabled: true) and the eye servos (robot.actuation: "
-          "servos)",
-          where);
-    }
-    ProcessorCard* card = nullptr;
-    for (ProcessorCard* c : built.processors) {
-      if (c->name() == scene.vergence.card) card = c;
-    }
+    require_eye_loop(built, "vergence.enabled: the vergence loop");
+    ProcessorCard* card = find_card(built, scene.vergence.card);
     built.vergence = &built.sim->add<VergenceController>(
         "vergence_controller", built.model, built.fpga->port(1), *built.gaze, card, scene.vergence);
   }
   if (scene.tracking.enabled) {
-    if (built.fpga == nullptr || built.gaze == nullptr) {
-      ErrorContext where;
-      where.file = scene.source_path;
-      throw SimError(
-          "tracking.enabled: ball tracking needs the eye cameras (cameras.enabled: "
-          "true), the FPGA (fpga.enabled: true) and the eye servos (robot.actuation: "
-          "servos)",
-          where);
-    }
-    ProcessorCard* card = nullptr;
-    for (ProcessorCard* c : built.processors) {
-      if (c->name() == scene.tracking.card) card = c;
-    }
+    require_eye_loop(built, "tracking.enabled: ball tracking");
+    ProcessorCard* card = find_card(built, scene.tracking.card);
     int class_index = 0;
     for (std::size_t i = 0; i < scene.fpga.blob_classes.size(); ++i) {
       if (scene.fpga.blob_classes[i].name == scene.tracking.blob_class) {

@@ -784,10 +784,6 @@ class Reader {
       f.blob_classes.clear();
       for (const YamlEntry& c : classes->value.entries) {
         const std::string path = "fpga.blob_classes." + c.key;
-        Section box;
-        box.path = path;
-        box.origin = c.key_origin;
-        box.present = true;
         BlobClass bc;
         bc.name = c.key;
         if (c.value.kind == Kind::kNull) {  // a spare class: matches nothing
@@ -801,7 +797,7 @@ class Reader {
                                    describe_node(c.value));
         }
         check_keys(c.value, path, kBlobClassKeys);
-        box.map = &c.value;
+        const Section box = entry_section(c, path);
         read_byte_range(box, "y", bc.box.y_min, bc.box.y_max);
         read_byte_range(box, "u", bc.box.u_min, bc.box.u_max);
         read_byte_range(box, "v", bc.box.v_min, bc.box.v_max);
@@ -840,6 +836,17 @@ class Reader {
     }
   }
 
+  /// The mapping `entry` (an item of a mapping of named sections, such as a colour class or a
+  /// card) as a Section at `path`.
+  static Section entry_section(const YamlEntry& entry, const std::string& path) {
+    Section out;
+    out.path = path;
+    out.origin = entry.key_origin;
+    out.present = true;
+    out.map = &entry.value;
+    return out;
+  }
+
   /// `key: [lo, hi]`, two integers 0..255 with lo ≤ hi.
   void read_byte_range(const Section& s, std::string_view key, std::uint8_t& lo,
                        std::uint8_t& hi) const {
@@ -869,10 +876,6 @@ class Reader {
     scene.processors.clear();
     for (const YamlEntry& c : cards->value.entries) {
       const std::string path = "processors." + c.key;
-      Section card;
-      card.path = path;
-      card.origin = c.key_origin;
-      card.present = true;
       if (c.value.kind != Kind::kMap) {
         fail(c.value.origin, path +
                                  ": expected { kind: pxa270|pxa320|omap3530|laptop, "
@@ -880,7 +883,7 @@ class Reader {
                                  describe_node(c.value));
       }
       check_keys(c.value, path, kProcessorKeys);
-      card.map = &c.value;
+      const Section card = entry_section(c, path);
       ProcessorCardConfig config;
       config.name = c.key;
       if (const YamlNode* node = card.get("kind")) {
