@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/vergence/eye_geometry.h"
 #include "sim/scene/scene_builder.h"
 #include "sim/scene/scene_loader.h"
 
@@ -94,6 +95,37 @@ TEST(VergenceLoop, ConvergesAndGivesTheDistance) {
         static_cast<long long>(converged - kStartFrame), distance,
         100.0 * (distance - t.truth_m) / t.truth_m);
   }
+}
+
+// The start-up toe-in (paper §II.B: "a toe-in of both cameras to verge to a near-field point upon
+// start-up"): with vergence.toe_in_m the eyes are turned inwards at power-on so that their axes
+// meet that far ahead: the pans are mirror images, and the distance from vergence of the
+// commanded pans, and of the eyes' actual joint angles at 0.25 s, is the toe-in distance.
+TEST(VergenceLoop, StartUpToeInVergesBothEyesOnTheNearFieldPoint) {
+  const RobotModel model = RobotModel::load("models/bunny.urdf");
+  const EyeGeometry eyes(model);
+  for (const double d : {0.3, 0.8, 2.0}) {
+    const std::array<double, 2> pan = eyes.toe_in_pan_rad(d);
+    EXPECT_NEAR(pan[0], -pan[1], 1e-9);
+    EXPECT_LT(pan[0], 0.0);  // the left eye turns right (pan positive turns left)
+    EXPECT_NEAR(eyes.fixation_distance_m(pan, {0.0, 0.0}), d, 0.01 * d);
+  }
+  std::vector<std::string> overrides = base_overrides();
+  overrides.emplace_back("vergence.enabled=true");
+  overrides.emplace_back("vergence.toe_in_m=0.5");
+  auto built = build_scene(load_scene("scenes/stand.yaml", overrides));
+  // Latched at 20 ms, 3.7 deg at 60 deg/s: settled by 0.1 s; the loop itself starts at 0.3 s.
+  built->sim->run_until(ticks_from_seconds(0.25));
+  const auto q = [&](const char* joint) {
+    return built->physics->joint_state(built->model.movable_index(built->model.find_joint(joint)))
+        .position_rad;
+  };
+  const double distance = eyes.fixation_distance_m({q("l_eye_pan"), q("r_eye_pan")},
+                                                   {q("l_eye_tilt"), q("r_eye_tilt")});
+  std::printf("[ measured ] toe-in 0.5 m: pans %.2f, %.2f deg; the actual axes meet at %.3f m\n",
+              q("l_eye_pan") * 180 / M_PI, q("r_eye_pan") * 180 / M_PI, distance);
+  // One PWM count is 1/3 deg: at 0.5 m the vergence angle is 7.3 deg, so within 5 %.
+  EXPECT_NEAR(distance, 0.5, 0.025);
 }
 
 }  // namespace

@@ -99,4 +99,21 @@ double EyeGeometry::fixation_distance_m(const std::array<double, 2>& pan_rad,
   return s;
 }
 
+std::array<double, 2> EyeGeometry::toe_in_pan_rad(double distance_m) const {
+  const Eigen::Isometry3d L0 = X_HC(0, 0.0, 0.0);
+  const Eigen::Isometry3d R0 = X_HC(1, 0.0, 0.0);
+  const Eigen::Vector3d p_H =
+      0.5 * (L0.translation() + R0.translation()) + distance_m * L0.linear().col(2);
+  std::array<double, 2> pan = {0.0, 0.0};
+  for (int e = 0; e < 2; ++e) {
+    double& q = pan[static_cast<std::size_t>(e)];
+    // Turn until the point is on the axis: each step centres its image by the small-angle law.
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p_C = X_HC(e, q, 0.0).inverse() * p_H;
+      q += std::atan2(p_C.x(), p_C.z()) / eye(e).pan_gain_x;
+    }
+  }
+  return pan;
+}
+
 }  // namespace bunnysim

@@ -49,6 +49,9 @@ class EyeGeometry {
   /// axes are parallel or diverge.
   [[nodiscard]] double fixation_distance_m(const std::array<double, 2>& pan_rad,
                                            const std::array<double, 2>& tilt_rad) const;
+  /// The pans (left, right) that verge both eyes, tilts at 0, on the point `distance_m` straight
+  /// ahead of the midpoint between the cameras (the paper's start-up toe-in).
+  [[nodiscard]] std::array<double, 2> toe_in_pan_rad(double distance_m) const;
 
  private:
   const RobotModel& model_;

@@ -35,6 +35,16 @@ VergenceController::VergenceController(Simulator& sim, std::string name, const R
   counts_[0] = fpga_.pwm().register_counts(right.pwm_channel[0]);
   counts_[1] = fpga_.config().enabled ? fpga_.stabiliser().fixation_counts(Eye::kRight)
                                       : fpga_.pwm().register_counts(right.pwm_channel[1]);
+  if (config_.toe_in_m > 0.0) {
+    // The start-up toe-in: both pans onto the near-field point, latched at the first frame.
+    const std::array<double, 2> pan = eyes_.toe_in_pan_rad(config_.toe_in_m);
+    for (int e = 0; e < 2; ++e) {
+      const auto counts = static_cast<std::int32_t>(
+          std::lround(eyes_.counts_for_angle(e, 0, pan[static_cast<std::size_t>(e)])));
+      fpga_.write_pwm_counts(eyes_.eye(e).pwm_channel[0], counts);
+      if (e == 1) counts_[0] = counts;
+    }
+  }
   settled_at_ = config_.start;
   port.add_vergence_sink([this](const VergenceMessage& m) { on_result(m); });
 }

@@ -45,6 +45,9 @@ struct VergenceControllerConfig {
   /// With eq. 1 (the score is the correlation coefficient): results below this are not trusted
   /// (no match of the fovea in the right image); ignored for eq. 2, whose score is not scaled.
   double min_score = 0.7;
+  /// The start-up toe-in (the paper): both eyes verged on a point this far straight ahead of
+  /// the head at power-on (0: none, the eyes keep their starting pulses).
+  double toe_in_m = 0.0;
   /// Results of frames captured before this are not used (the robot settles after power-on).
   Tick start = 300 * kTicksPerMillisecond;
 };

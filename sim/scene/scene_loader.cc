@@ -50,7 +50,7 @@ const Keys kTrackingKeys = {"enabled",       "card",      "blob_class",  "min_pi
                             "eye_gain",      "neck_gain", "lost_frames", "scan_speed_deg_s",
                             "scan_range_deg"};
 const Keys kMetricsKeys = {"gaze_target_m", "start_s", "rate_hz"};
-const Keys kVergenceKeys = {"enabled", "card", "gain", "deadband_px", "vertical"};
+const Keys kVergenceKeys = {"enabled", "card", "gain", "deadband_px", "vertical", "toe_in_m"};
 const Keys kVorKeys = {"enabled", "gain_counts_per_deg", "y_d_counts", "g_offset_counts",
                        "calibrate_s"};
 const Keys kRobotKeys = {
@@ -964,6 +964,7 @@ class Reader {
     opt_bool(verg, "enabled", v.enabled);
     if (const YamlNode* node = verg.get("card")) v.card = string(*node, "vergence.card");
     opt_number(verg, "gain", left_open(0, 2), v.gain);
+    opt_number(verg, "toe_in_m", closed(0, 100), v.toe_in_m);
     opt_number(verg, "deadband_px", closed(0, 20), v.deadband_px);
     opt_bool(verg, "vertical", v.vertical);
     const bool known = std::any_of(scene.processors.begin(), scene.processors.end(),

@@ -454,6 +454,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "gain: " + format_number(vergence.gain));
   put(2, "deadband_px: " + format_number(vergence.deadband_px));
   put(2, "vertical: " + boolean(vergence.vertical));
+  put(2, "toe_in_m: " + format_number(vergence.toe_in_m));
 
   // Ball tracking.
   const BallTrackerConfig& tracking = scene.tracking;
