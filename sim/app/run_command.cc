@@ -170,6 +170,21 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
   summary["final_base_height_m"] = p.z();
   summary["final_base_position_m"] = {p.x(), p.y(), p.z()};
   summary["videos"] = videos != nullptr ? videos->summary() : nlohmann::ordered_json::array();
+  // The card cage: what the robot's software cost on each card (docs/processors.md).
+  nlohmann::ordered_json cards = nlohmann::ordered_json::array();
+  for (const ProcessorCard* card : built.processors) {
+    const ProcessorStats& st = card->stats();
+    nlohmann::ordered_json c;
+    c["name"] = card->name();
+    c["kind"] = std::string(processor_kind_name(card->config().kind));
+    c["jobs_completed"] = st.completed;
+    c["jobs_dropped"] = st.dropped;
+    c["max_queue_depth"] = st.max_queue_depth;
+    c["busy_s"] = seconds_from_ticks(st.busy_ticks);
+    c["utilisation"] = card->utilisation();
+    cards.push_back(std::move(c));
+  }
+  summary["processors"] = cards;
   return summary;
 }
 

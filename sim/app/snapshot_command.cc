@@ -119,9 +119,18 @@ std::string calibration_yaml(const BuiltScene& built, const StereoFrame& frame) 
 int snapshot_command(const SnapshotOptions& options) {
   std::vector<std::string> overrides = options.overrides;
   if (options.seed) overrides.push_back("seed=" + std::to_string(*options.seed));
-  // A snapshot renders once at --at: no frame clocks, no videos on the way there.
-  overrides.insert(overrides.end(),
-                   {"cameras.enabled=false", "record.video.eyes=none", "record.video.observer=false"});
+  // A snapshot renders once at --at: no videos on the way there, and no eye frame clock unless
+  // the robot's software needs the FPGA's outputs (ball tracking, vergence): then the eyes run as
+  // in `bunnysim run`, so that the robot is where the run would have it at --at.
+  bool loops_on_the_eyes = false;
+  try {
+    const Scene scene = load_scene(options.scene_path, overrides);
+    loops_on_the_eyes = scene.tracking.enabled || scene.vergence.enabled;
+  } catch (const SimError&) {
+    // Reported below, where the scene is loaded for the snapshot.
+  }
+  overrides.insert(overrides.end(), {"record.video.eyes=none", "record.video.observer=false"});
+  if (!loops_on_the_eyes) overrides.emplace_back("cameras.enabled=false");
   if (!(options.at_s >= 0.0) || options.at_s > 1e6) {
     std::cerr << "bunnysim: error: --at: expected a time in seconds in [0, 1e6], got "
               << options.at_s << "\n";
