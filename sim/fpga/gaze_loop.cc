@@ -92,12 +92,27 @@ void FpgaGazeLoop::update(std::int64_t) {
           static_cast<std::int32_t>(std::lround(stabiliser_.gain() * mean_deg)));
       calibrated_ = true;
     }
-    for (const auto& sink : sinks_) sink(out);
+    for (const auto& sink : sinks_)
+      sink(out);
     return;  // the next update uses it
   }
-  if (calibrated_) stabiliser_.write_to(pwm_, out);
+  if (calibrated_) write_tilts(out);
   for (const auto& sink : sinks_)
     sink(out);
+}
+
+void FpgaGazeLoop::write_tilts(const GazeStabiliserOutput& out) {
+  const GazeStabiliserParameters defaults;
+  for (std::size_t e = 0; e < 2; ++e) {
+    const std::int32_t counts = out.tilt_counts[e];
+    if (config_.hysteresis_counts > 0 && written_[e] != 0 &&
+        std::abs(counts - written_[e]) < config_.hysteresis_counts) {
+      continue;
+    }
+    pwm_.write_counts(defaults.tilt_channel[e], counts, out.available_tick,
+                      PwmSource::kGazeStabiliser);
+    written_[e] = counts;
+  }
 }
 
 void FpgaGazeLoop::frame(std::int64_t) {

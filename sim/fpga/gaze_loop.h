@@ -38,6 +38,10 @@ struct VorConfig {
   std::optional<std::array<std::int32_t, 2>> y_d_counts;  ///< default: the starting tilt pulses
   std::optional<std::int32_t> g_offset_counts;            ///< default: calibrated (see above)
   Tick calibrate = 200 * kTicksPerMillisecond;            ///< when g_offset is calibrated
+  /// Output hysteresis (not in the paper; 0 = eq. 3 as given): a tilt pulse is rewritten only
+  /// when eq. 3 moves this many counts or more from the one on the line, so that sway and noise
+  /// do not dither it across the servo's deadband (docs/vor.md).
+  std::int32_t hysteresis_counts = 0;
 };
 
 class FpgaGazeLoop : public Component {
@@ -70,6 +74,7 @@ class FpgaGazeLoop : public Component {
  private:
   void update(std::int64_t edge);
   void frame(std::int64_t edge);
+  void write_tilts(const GazeStabiliserOutput& out);
 
   const SkullAccelerometer* accelerometer_;
   std::array<Titch44Servo*, 8> servos_;
@@ -77,6 +82,7 @@ class FpgaGazeLoop : public Component {
   PwmGenerator pwm_;
   GazeStabiliser stabiliser_;
   bool calibrated_ = false;
+  std::array<std::int32_t, 2> written_{0, 0};  // the tilt pulses last written (hysteresis)
   static constexpr Tick kCalibrationWindow = 96 * kTicksPerMillisecond;
   double calibration_sum_deg_ = 0.0;
   std::int64_t calibration_count_ = 0;

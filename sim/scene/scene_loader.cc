@@ -51,8 +51,8 @@ const Keys kTrackingKeys = {"enabled",       "card",      "blob_class",  "min_pi
                             "scan_range_deg"};
 const Keys kMetricsKeys = {"gaze_target_m", "start_s", "rate_hz"};
 const Keys kVergenceKeys = {"enabled", "card", "gain", "deadband_px", "vertical", "toe_in_m"};
-const Keys kVorKeys = {"enabled", "gain_counts_per_deg", "y_d_counts", "g_offset_counts",
-                       "calibrate_s"};
+const Keys kVorKeys = {"enabled",         "gain_counts_per_deg", "y_d_counts",
+                       "g_offset_counts", "calibrate_s",         "hysteresis_counts"};
 const Keys kRobotKeys = {
     "model",      "pose", "joints_deg",       "initial_joint_noise_deg", "pd",         "actuation",
     "controller", "walk", "supply_voltage_V", "supply_resistance_ohm",   "base_motion"};
@@ -1006,6 +1006,11 @@ class Reader {
     if (const YamlNode* node = vor.get("calibrate_s")) {
       v.calibrate =
           ticks(*node, "vor.calibrate_s", number(*node, "vor.calibrate_s", closed(0, 60)));
+    }
+    {
+      int hysteresis = v.hysteresis_counts;
+      opt_int(vor, "hysteresis_counts", 0, 100, hysteresis);
+      v.hysteresis_counts = hysteresis;
     }
   }
 

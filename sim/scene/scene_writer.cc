@@ -437,6 +437,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "g_offset_counts: " +
              (vor.g_offset_counts ? std::to_string(*vor.g_offset_counts) : std::string("null")));
   put(2, "calibrate_s: " + format_number(seconds_from_ticks(vor.calibrate)));
+  put(2, "hysteresis_counts: " + std::to_string(vor.hysteresis_counts));
 
   // Processors.
   put(0, "processors:");
