@@ -69,8 +69,8 @@ struct BlobClass {
 };
 
 /// The four default classes: "orange_ball", "yellow_goal", "sky_blue_goal" (boxes around the
-/// football scene's colours in BT.601 studio YUV at 50-100 % brightness; placeholders for the
-/// scene's own) and "spare" (an empty box).
+/// football scene's colours in BT.601 studio YUV at 50-100 % brightness; a scene's
+/// fpga.blob_classes replaces them) and "spare" (an empty box).
 std::vector<BlobClass> default_blob_classes();
 
 /// One class's result for one frame.
