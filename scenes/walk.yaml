@@ -33,6 +33,9 @@ robot:
     crouch_s: 1
     compliance_slope: 8         # stiffer than the factory 32
     ankle_pitch_rate_gain_s: 0.03
+    imu_balance: true           # balance on the body IMU's gyro (docs/gait.md)
+    imu_rate_gain_s: 0.03
+    command_scale: [0.813, 0.8772, 0.834]   # stride calibration: the walk on its command
   supply_voltage_V: 11.1       # 3S LiPo, nominal
   supply_resistance_ohm: 0.0
 

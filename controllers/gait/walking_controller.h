@@ -46,6 +46,7 @@
 #include "controllers/gait/compliance_compensation.h"
 #include "controllers/gait/fall_detector.h"
 #include "controllers/gait/kick_motion.h"
+#include "controllers/gait/walk_calibration.h"
 #include "controllers/gait/walk_pattern.h"
 #include "sim/bus/bus_master.h"
 #include "sim/core/component.h"
@@ -87,10 +88,10 @@ struct AnkleStabilizer {
 /// offset the controller estimates itself (the mean over the crouch, then tracked slowly while
 /// walking, since over seconds the torso's roll and pitch rates average zero). Supporting ankle
 /// pitch and roll (and hip roll) move by gain × rate, weighted by the leg's support share, within
-/// the AnkleStabilizer's max_offset_rad. Off by default: the committed gait baselines are
-/// measured without it.
+/// the AnkleStabilizer's max_offset_rad. On by default (used once set_imu_source() is called):
+/// without it 2 of 6 seeds fell within 5 minutes at 0.1 m/s (docs/gait.md).
 struct ImuBalance {
-  bool enabled = false;
+  bool enabled = true;
   double pitch_rate_gain_s = 0.03;    ///< rad of ankle pitch per rad/s of IMU pitch rate
   double roll_rate_gain_s = 0.03;     ///< rad of ankle roll per rad/s of IMU roll rate
   double hip_roll_rate_gain_s = 0.0;  ///< rad of hip roll per rad/s of IMU roll rate
@@ -123,8 +124,8 @@ struct WalkingControllerConfig {
   /// Stride calibration: the factors (vx, vy, wz) the command in force is multiplied by before
   /// it is handed to the generator, so that the walk's achieved speed matches the command (on
   /// the servos the robot walks faster than the generator plans, docs/gait.md). Each must be
-  /// finite and > 0; 1, 1, 1: the command as it is.
-  Eigen::Vector3d command_scale = Eigen::Vector3d::Ones();
+  /// finite and > 0; 1, 1, 1: the command as it is. The default is kImuWalkCommandScale.
+  Eigen::Vector3d command_scale = kImuWalkCommandScale;
   /// Written to every servo at start-up. Slope 8 (2.3° from no torque to full torque): the
   /// stiffest that stands still; at 4 and 2 the joints buzz in limit cycles.
   Ax12GaitSettings servo = {1, 8, 32};

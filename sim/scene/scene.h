@@ -12,6 +12,7 @@
 
 #include "controllers/football/ball_approach.h"
 #include "controllers/gait/kick_motion.h"
+#include "controllers/gait/walk_calibration.h"
 #include "controllers/tracking/ball_tracker.h"
 #include "controllers/vergence/vergence_controller.h"
 #include "sim/core/time.h"
@@ -63,13 +64,13 @@ struct WalkConfig {
   /// Ankle pitch offset per rad/s of the torso's pitch rate sensed through the legs.
   double ankle_pitch_rate_gain_s = 0.03;
   /// Balance on the body IMU's gyro (ImuBalance): the torso's pitch and roll rates from it
-  /// (off by default: the committed baselines are measured without it).
-  bool imu_balance = false;
+  /// instead of from the legs' Present Speed.
+  bool imu_balance = true;
   /// Ankle pitch and roll offsets per rad/s of the IMU's pitch and roll rates.
   double imu_rate_gain_s = 0.03;
   /// Stride calibration (WalkingControllerConfig::command_scale): the factors on the commanded
-  /// vx, vy and wz before the generator; 1, 1, 1: none.
-  Eigen::Vector3d command_scale = Eigen::Vector3d::Ones();
+  /// vx, vy and wz before the generator; the default is calibrated for imu_balance on.
+  Eigen::Vector3d command_scale = kImuWalkCommandScale;
 };
 
 struct RobotConfig {

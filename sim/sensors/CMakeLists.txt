@@ -8,6 +8,7 @@ set(BUNNYSIM_SENSORS_SOURCES
   ov7670_timing.cc
   rolling_shutter.cc
   mxd2020e.cc
+  inertial_mount.cc
   skull_accelerometer.cc
   body_imu.cc
   sensor_noise.cc

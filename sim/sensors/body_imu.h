@@ -38,6 +38,7 @@
 #include "sim/core/rng.h"
 #include "sim/core/time.h"
 #include "sim/model/robot_model.h"
+#include "sim/sensors/inertial_mount.h"
 
 namespace bunnysim {
 
@@ -173,9 +174,7 @@ class BodyImu {
 // Outputs: the sensor's ADC samples (last_sample()); ground truth w_S_rad_s() and
 //          specific_force_S().
 //
-// The angular velocity is the link's at the end of the step; the acceleration is the mount
-// point's velocity change over the step divided by the step, the mean acceleration of that step
-// (ODE integrates velocities first, so this is what it applied), as for the skull accelerometer.
+// The mount's motion comes from sim/sensors/inertial_mount.h, as for the skull accelerometer.
 class PhysicsWorld;
 
 class BodyImuSensor : public Component {
@@ -191,24 +190,17 @@ class BodyImuSensor : public Component {
 
   [[nodiscard]] const BodyImu& sensor() const { return sensor_; }
   /// The angular velocity of the mount at the end of the last step, in the sensor frame (rad/s).
-  [[nodiscard]] const Eigen::Vector3d& w_S_rad_s() const { return w_S_rad_s_; }
+  [[nodiscard]] const Eigen::Vector3d& w_S_rad_s() const { return mount_.w_S_rad_s(); }
   /// The specific force at the mount over the last step, in the sensor frame (m/s²).
-  [[nodiscard]] const Eigen::Vector3d& specific_force_S() const { return specific_force_S_; }
+  [[nodiscard]] const Eigen::Vector3d& specific_force_S() const {
+    return mount_.specific_force_S();
+  }
   /// The sensor frame in the world now.
-  [[nodiscard]] Eigen::Isometry3d X_WS() const;
+  [[nodiscard]] Eigen::Isometry3d X_WS() const { return mount_.X_WS(); }
 
  private:
-  void sample(std::int64_t edge);
-  [[nodiscard]] Eigen::Vector3d mount_velocity_W() const;
-
-  const PhysicsWorld& physics_;
-  int link_ = -1;
-  Eigen::Isometry3d X_LS_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d gravity_W_m_s2_;
+  InertialMount mount_;
   BodyImu sensor_;
-  Eigen::Vector3d last_velocity_W_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w_S_rad_s_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d specific_force_S_ = Eigen::Vector3d::Zero();
   PeriodicEvent step_;
 };
 

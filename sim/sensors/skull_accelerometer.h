@@ -5,8 +5,7 @@
 // Inputs:  the physics state at each step (pose and velocity of the mount's link).
 // Outputs: the sensor's duty-cycle periods (DOUTX, DOUTY); ground truth specific_force_S().
 //
-// The acceleration is the mount point's velocity change over the step divided by the step, the
-// mean acceleration of that step (ODE integrates velocities first, so this is what it applied).
+// The mount's motion comes from sim/sensors/inertial_mount.h.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,6 +14,7 @@
 #include "sim/core/component.h"
 #include "sim/core/event.h"
 #include "sim/model/robot_model.h"
+#include "sim/sensors/inertial_mount.h"
 #include "sim/sensors/mxd2020e.h"
 
 namespace bunnysim {
@@ -34,21 +34,15 @@ class SkullAccelerometer : public Component {
 
   [[nodiscard]] const Mxd2020e& sensor() const { return sensor_; }
   /// The specific force at the mount over the last step, in the sensor frame (m/s²).
-  [[nodiscard]] const Eigen::Vector3d& specific_force_S() const { return specific_force_S_; }
+  [[nodiscard]] const Eigen::Vector3d& specific_force_S() const {
+    return mount_.specific_force_S();
+  }
   /// The sensor frame in the world now.
-  [[nodiscard]] Eigen::Isometry3d X_WS() const;
+  [[nodiscard]] Eigen::Isometry3d X_WS() const { return mount_.X_WS(); }
 
  private:
-  void sample(std::int64_t edge);
-  [[nodiscard]] Eigen::Vector3d mount_velocity_W() const;
-
-  const PhysicsWorld& physics_;
-  int link_ = -1;
-  Eigen::Isometry3d X_LS_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d gravity_W_m_s2_;
+  InertialMount mount_;
   Mxd2020e sensor_;
-  Eigen::Vector3d last_velocity_W_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d specific_force_S_ = Eigen::Vector3d::Zero();
   PeriodicEvent step_;
 };
 
