@@ -1,4 +1,4 @@
-# vor_gait: the VOR-during-gait regression (docs/vor.md, "VOR during gait"). The robot walks at 0.08 m/s
+# vor_gait: the VOR-during-gait regression (docs/vor.md, "VOR during gait"). The robot walks at 0.1 m/s
 # straight ahead for 20 s towards a fixation marker at eye height, about 4 m in front of its left
 # eye at the start, while the FPGA's gaze stabiliser (eq. 3) drives both eye tilts from the
 # skull accelerometer. metrics.json gives the gaze error and the retinal slip of the marker on
@@ -26,7 +26,7 @@ robot:
   controller: walk
   walk:
     commands:
-      - {t_s: 0, vx_m_s: 0.08}   # straight ahead, after the crouch (5 min at 0.08 m/s: no fall, docs/gait.md)
+      - {t_s: 0, vx_m_s: 0.1}   # straight ahead, after the crouch (5 min at 0.1 m/s: no fall, docs/gait.md)
 
 physics:
   step_ms: 0.5

@@ -70,8 +70,8 @@ TEST(VorGaitRegression, VorOnSlipStaysWithinTheBaseline) {
     EXPECT_FALSE(off.at("vor_enabled").get<bool>());
     EXPECT_LE(on_slip,
               (1.0 + tolerance) * want.at("retinal_slip_vertical_rms_deg_s").get<double>());
-    // The walk itself: at 0.08 m/s for 20 s about 1.6 m, less the start (docs/gait.md).
-    EXPECT_GT(on.at("walk_distance_m").get<double>(), 1.2);
+    // The walk itself: at 0.1 m/s for 20 s about 2 m, less the start (docs/gait.md).
+    EXPECT_GT(on.at("walk_distance_m").get<double>(), 1.6);
   }
   fs::remove_all(root);
 }
