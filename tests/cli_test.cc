@@ -126,6 +126,33 @@ TEST(CliTest, SceneErrorsFoundWithTheModelNameTheSceneLine) {
   EXPECT_NE(result.err.find("l_kneee"), std::string::npos) << result.err;
 }
 
+// With the servo models, summary.json lists every AX-12+ winding's temperature (ground truth):
+// 20 servos (docs/model.md), bus IDs 1–20 once each, warmer than the 25 °C ambient after 3 s of
+// walking (I²R heating, docs/servos.md), the peak at least the final temperature, no shutdown.
+TEST(CliTest, SummaryListsTheServosTemperatures) {
+  ScratchDir scratch("servos");
+  const std::string out = scratch.sub("walk");
+  const CommandResult run = run_bunnysim(
+      {"run", "scenes/walk.yaml", "--duration", "3", "--out", out, "--progress", "none"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json servos = read_json(out + "/summary.json")["ax12_servos"];
+  ASSERT_EQ(servos.size(), 20U);
+  std::vector<int> ids;
+  for (const nlohmann::json& servo : servos) {
+    SCOPED_TRACE(servo["joint"].get<std::string>());
+    ids.push_back(servo["id"].get<int>());
+    const double peak_c = servo["peak_temperature_c"].get<double>();
+    const double final_c = servo["final_temperature_c"].get<double>();
+    EXPECT_GT(final_c, 25.0);
+    EXPECT_GE(peak_c, final_c);
+    EXPECT_LT(peak_c, 70.0);
+    EXPECT_EQ(servo["shutdowns"].get<int>(), 0);
+  }
+  std::sort(ids.begin(), ids.end());
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(ids[static_cast<std::size_t>(i)], i + 1);
+}
+
 TEST(CliTest, RunFolderHoldsEverythingTheManifestLists) {
   ScratchDir scratch("folder");
   const std::string out = scratch.sub("stand");

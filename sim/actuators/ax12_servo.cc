@@ -137,6 +137,7 @@ Ax12Servo::Ax12Servo(const Ax12Parameters& params, JointMapping mapping)
   source_resistance_ohm_ = params_.source_resistance_ohm;
   servo_voltage_V_ = supply_voltage_V_;
   temperature_c_ = params_.ambient_temperature_c;
+  peak_temperature_c_ = temperature_c_;
   status_.present_voltage_dv =
       static_cast<std::uint8_t>(std::clamp(std::round(servo_voltage_V_ * 10.0), 0.0, 255.0));
   status_.present_temperature_c =
@@ -425,6 +426,7 @@ ActuatorOutput Ax12Servo::update(const JointState& state, double dt_s) {
       params_.ambient_temperature_c + power_W * params_.thermal_resistance_K_per_W;
   temperature_c_ =
       steady_c + (temperature_c_ - steady_c) * std::exp(-dt / params_.thermal_time_constant_s);
+  peak_temperature_c_ = std::max(peak_temperature_c_, temperature_c_);
 
   time_ns_ += dt_ns;
   last_output_ = out;

@@ -130,6 +130,8 @@ class Ax12Servo : public Actuator {
   [[nodiscard]] double servo_voltage_V() const { return servo_voltage_V_; }
   /// Winding temperature (°C), before the firmware's rounding.
   [[nodiscard]] double temperature_c() const { return temperature_c_; }
+  /// Highest winding temperature since construction (°C).
+  [[nodiscard]] double peak_temperature_c() const { return peak_temperature_c_; }
   /// True while the gear train touches the output (false while crossing the backlash gap).
   [[nodiscard]] bool gear_engaged() const { return engaged_; }
   /// Output angle minus the gear train's (output-referred) angle, within ±backlash/2 (rad).
@@ -174,6 +176,7 @@ class Ax12Servo : public Actuator {
   double supply_current_A_ = 0.0;
   std::uint32_t shutdown_count_ = 0;  ///< shutdowns fired (Ax12Status::shutdown_count)
   double temperature_c_ = 0.0;
+  double peak_temperature_c_ = 0.0;
 
   // Gear train and backlash (servo frame, output-referred).
   bool initialized_ = false;

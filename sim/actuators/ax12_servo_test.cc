@@ -418,6 +418,10 @@ TEST(Ax12AlarmTest, StalledServoHeatsAndShutsDownOnOverheating) {
   const double hot_c = servo.temperature_c();
   rig.run_until(70.0);
   EXPECT_LT(servo.temperature_c(), hot_c - 5.0);
+  // The peak is the temperature the shutdown fired at (the reading rounds above 70 °C), kept
+  // while the winding cools.
+  EXPECT_GE(servo.peak_temperature_c(), 70.0);
+  EXPECT_GT(servo.peak_temperature_c(), hot_c);
 }
 
 // Alarm Shutdown 0: the alarms show, the servo keeps driving.

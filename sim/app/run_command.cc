@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/actuators/ax12_servo.h"
 #include "sim/app/commands.h"
 #include "sim/app/fpga_outputs.h"
 #include "sim/app/gaze_outputs.h"
@@ -224,6 +225,23 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
     cards.push_back(std::move(c));
   }
   summary["processors"] = cards;
+  // The AX-12+ windings (ground truth): how close the run came to the 70 °C overheating
+  // shutdown (docs/servos.md, thermal model).
+  nlohmann::ordered_json servos = nlohmann::ordered_json::array();
+  const auto& movable = built.model.movable_joints();
+  for (std::size_t i = 0; i < built.actuators.size() && i < movable.size(); ++i) {
+    const auto* servo = dynamic_cast<const Ax12Servo*>(built.actuators[i].get());
+    if (servo == nullptr) continue;
+    const Joint& joint = built.model.joints()[movable[i]];
+    nlohmann::ordered_json s;
+    s["joint"] = joint.name;
+    s["id"] = joint.actuator ? joint.actuator->bus_id : -1;
+    s["peak_temperature_c"] = servo->peak_temperature_c();
+    s["final_temperature_c"] = servo->temperature_c();
+    s["shutdowns"] = servo->status().shutdown_count;
+    servos.push_back(std::move(s));
+  }
+  summary["ax12_servos"] = std::move(servos);
   return summary;
 }
 
