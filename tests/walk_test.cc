@@ -365,6 +365,39 @@ TEST(WalkTest, WalksFiveMinutesThroughItsWholeEnvelope) {
   EXPECT_EQ(run.built->walk_controller->sense_failures(), 0);
 }
 
+// A robot placed lying on its back (walk.yaml, pitched −90°): the controller's own fall detection
+// (the skull MXD2020E, 45° held for 0.25 s, docs/gait.md "Fall detection") declares the fall
+// within about half a second of the start (measured 0.53 s: the 0.1 s filter, the hold, the
+// robot settling onto the floor), stops the gait, turns every servo's torque off, and holds no
+// goal any more: a goal from another controller is ignored.
+TEST(WalkTest, ARobotLyingOnItsBackIsDetectedAndGoesLimp) {
+  auto built = build_scene(load_scene(
+      "scenes/walk.yaml",
+      {command("vx_m_s: 0.1"), "robot.pose.pitch_deg=-90", "robot.pose.z_m=0.12"}));
+  built->sim->run_until(ticks_from_seconds(2.0));
+  // Ground truth: the base lies within 20° of horizontal.
+  EXPECT_LT(std::abs(built->physics->X_WBase().linear()(2, 2)), std::sin(20.0 * kDeg));
+  WalkingController* c = built->walk_controller;
+  ASSERT_TRUE(c->fell());
+  EXPECT_EQ(c->stage(), WalkStage::kFallen);
+  const double detected_s = seconds_from_ticks(*c->fall_detected_at());
+  std::printf("walk_test lying: fall detected at %.2f s\n", detected_s);
+  EXPECT_GE(detected_s, 0.25);  // not before the hold
+  EXPECT_LT(detected_s, 1.0);
+  int servos = 0;
+  for (const auto& actuator : built->actuators) {
+    if (const auto* servo = dynamic_cast<const Ax12Servo*>(actuator.get())) {
+      ++servos;
+      EXPECT_FALSE(servo->commands().torque_enable);
+    }
+  }
+  EXPECT_EQ(servos, 20);
+  const std::uint8_t neck_yaw_id = 19;  // docs/model.md, bus IDs
+  EXPECT_FALSE(c->goal(neck_yaw_id).has_value());
+  EXPECT_NO_THROW(c->set_goal(neck_yaw_id, 512));
+  EXPECT_FALSE(c->goal(neck_yaw_id).has_value());
+}
+
 // Same scene and seed, same run, to the last bit; another seed (another placement noise),
 // another run.
 TEST(WalkTest, SameSeedGivesTheSameTrajectory) {

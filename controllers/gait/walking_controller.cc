@@ -180,6 +180,8 @@ void WalkingController::set_goal(std::uint8_t id, std::uint16_t position) {
     throw config_error(name(), "set_goal(" + std::to_string(id) +
                                    "): the start-up READs have not returned yet (see goal())");
   }
+  // After a fall every servo's torque is off and no goal is written any more (docs/gait.md).
+  if (stage_ == WalkStage::kFallen) return;
   for (Servo& s : servos_) {
     if (s.id != id) continue;
     if (s.walk_index >= 0) {
@@ -195,7 +197,10 @@ void WalkingController::set_goal(std::uint8_t id, std::uint16_t position) {
 }
 
 std::optional<std::uint16_t> WalkingController::goal(std::uint8_t id) const {
-  if (stage_ == WalkStage::kStartUp || stage_ == WalkStage::kReading) return std::nullopt;
+  if (stage_ == WalkStage::kStartUp || stage_ == WalkStage::kReading ||
+      stage_ == WalkStage::kFallen) {
+    return std::nullopt;
+  }
   for (const Servo& s : servos_) {
     if (s.id != id) continue;
     const double target =

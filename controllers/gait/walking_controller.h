@@ -190,8 +190,10 @@ class WalkingController : public Component, public ServoGoalOwner {
   /// A joint the gait does not move (the neck, the shoulder rolls, the elbows) is held at its
   /// start angle until this replaces its goal (from the crouch on: the start angles must have
   /// been read). Throws SimError for a leg or shoulder-pitch servo, an unknown ID, or too early.
+  /// Ignored after a fall (stage kFallen: every torque is off).
   void set_goal(std::uint8_t id, std::uint16_t position) override;
-  /// The goal of servo `id` (AX-12 units); nullopt before the start-up READs have returned.
+  /// The goal of servo `id` (AX-12 units); nullopt before the start-up READs have returned and
+  /// after a fall.
   [[nodiscard]] std::optional<std::uint16_t> goal(std::uint8_t id) const override;
   /// The pattern generator (its plan and output, in the walk's odometry frame W: where the robot
   /// stood when it started walking).
