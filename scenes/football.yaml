@@ -123,8 +123,8 @@ world:
 
 # The gaze stabiliser off: while the robot walks, eq. 3 on the skull accelerometer more than
 # doubles the eyes' vertical slip (docs/vor.md, "VOR during gait"), and the robot's estimate of
-# the ball's distance from its eye's ray is then 4 times worse (docs/gait.md, "Walking to the
-# ball": 33 % RMS against 7.9 %). `--set vor.enabled=true` turns it on.
+# the ball's distance from its eye's ray is then 6 times worse (docs/gait.md, "Walking to the
+# ball": 35 % RMS against 6.1 %). `--set vor.enabled=true` turns it on.
 vor:
   enabled: false
 

@@ -251,10 +251,12 @@ TEST(WalkTest, WalkYamlChangesCommandSmoothlyWithoutFalling) {
   double switch_step_rad = 0.0;  // the same around the switches at 12 s and 20 s
   std::vector<double> last;
   std::vector<std::pair<double, Eigen::Isometry3d>> poses;
+  double detector_tilt_rad = 0.0;  // the robot's own tilt estimate (fall_detector.h)
   for (int k = 1; k <= 3000; ++k) {
     const double t = k * 0.01;
     built->sim->run_until(ticks_from_seconds(t + 0.005));
     poses.emplace_back(t, built->physics->X_WBase());
+    detector_tilt_rad = std::max(detector_tilt_rad, c->fall_detector().tilt_rad());
     if (c->stage() != WalkStage::kWalking) continue;
     std::vector<double> goals;
     for (const char* joint : kWalkJointNames)
@@ -270,6 +272,12 @@ TEST(WalkTest, WalkYamlChangesCommandSmoothlyWithoutFalling) {
   EXPECT_FALSE(watch.fell()) << "fell at " << seconds_from_ticks(watch.fall_time()) << " s";
   EXPECT_EQ(c->sense_failures(), 0);
   EXPECT_LT(switch_step_rad, 1.2 * steady_step_rad);
+  // No false alarm: the skull's accelerations while walking stay well short of the 45° the fall
+  // detector declares a fall at (docs/gait.md, "Fall detection").
+  std::printf("walk_test walk.yaml: the fall detector's largest tilt %.1f deg\n",
+              detector_tilt_rad / kDeg);
+  EXPECT_FALSE(c->fell());
+  EXPECT_LT(detector_tilt_rad, 30.0 * kDeg);
   // The generator's rate limits (1.5 rad/s², 0.3 m/s²) make each switch take under 0.4 s; the
   // speeds of each segment from its second second on.
   WalkRun run;
