@@ -135,6 +135,12 @@ void BallApproach::act() {
     if (first_seen_at_ < 0) first_seen_at_ = now();
     last_seen_at_ = now();
     last_bearing_rad_ = estimate_.bearing_rad;
+  }
+  if (step_ != Step::kApproach) {
+    walk_.set_command(line_up_and_kick());
+    return;
+  }
+  if (estimate_.valid) {
     const double b = estimate_.bearing_rad;
     const double max_turn = config_.max_turn_deg_s * kRadPerDeg;
     const bool facing = std::abs(b) < config_.walk_bearing_deg * kRadPerDeg;
@@ -145,6 +151,11 @@ void BallApproach::act() {
       if (!reached_) reached_at_ = now();
       reached_ = true;
       command.walk = false;
+      if (config_.kick) {
+        // Line up with the foot on the ball's side.
+        step_ = Step::kLineUp;
+        kick_side_ = b >= 0.0 ? KickSide::kLeft : KickSide::kRight;
+      }
     } else {
       reached_ = false;
       command.wz_radps = std::clamp(config_.turn_gain_per_s * b, -max_turn, max_turn);
@@ -165,6 +176,52 @@ void BallApproach::act() {
     command = walk_.command();  // briefly lost: keep going as before
   }
   walk_.set_command(command);
+}
+
+WalkCommand BallApproach::line_up_and_kick() {
+  WalkCommand stand;
+  stand.walk = false;
+  if (step_ == Step::kKick) {
+    // Stand through the kick; once it has been played, go after the ball again.
+    if (walk_.kicks_done() > kicks_done_at_request_ && !walk_.kicking() && !walk_.pending_kick()) {
+      step_ = Step::kApproach;
+      reached_ = false;
+    }
+    return stand;
+  }
+  if (!estimate_.valid) {
+    // Out of sight this close (below the eyes' view): stand and let the tracker find it; give
+    // up lining up once the search would start.
+    if (last_seen_at_ < 0 || seconds_from_ticks(now() - last_seen_at_) > config_.search_after_s) {
+      step_ = Step::kApproach;
+      reached_ = false;
+    }
+    return stand;
+  }
+  if (estimate_.distance_m > config_.stop_distance_m + config_.restart_margin_m) {
+    step_ = Step::kApproach;  // the ball has moved away
+    reached_ = false;
+    return stand;
+  }
+  const double x_m = estimate_.distance_m * std::cos(estimate_.bearing_rad);
+  const double y_m = estimate_.distance_m * std::sin(estimate_.bearing_rad);
+  const double side = kick_side_ == KickSide::kLeft ? 1.0 : -1.0;
+  const double error_x_m = x_m - config_.kick_ball_x_m;
+  const double error_y_m = y_m - side * config_.kick_ball_y_m;
+  const double tolerance_m = config_.line_up_tolerance_m;
+  if (std::abs(error_x_m) <= tolerance_m && std::abs(error_y_m) <= tolerance_m) {
+    walk_.request_kick(kick_side_);
+    ++kicks_requested_;
+    kicks_done_at_request_ = walk_.kicks_done();
+    step_ = Step::kKick;
+    return stand;
+  }
+  WalkCommand step;
+  step.walk = true;
+  const double v_max = config_.line_up_max_speed_m_s;
+  step.vx_mps = std::clamp(config_.line_up_gain_per_s * error_x_m, -v_max, v_max);
+  step.vy_mps = std::clamp(config_.line_up_gain_per_s * error_y_m, -v_max, v_max);
+  return step;
 }
 
 }  // namespace bunnysim

@@ -24,7 +24,11 @@
 //     within stop_distance of the ball and facing it: stand (walk: false), the ball reached,
 //     until it is restart_margin farther again;
 //   - the ball not seen for more than search_after_s (the tracker's eye scan had its chance):
-//     turn in place at search_turn towards where it was last seen (left at first).
+//     turn in place at search_turn towards where it was last seen (left at first);
+//   - with `kick` on, once reached: line up, stepping (vx, vy) at line_up_gain times the error
+//     (the heading kept) until the ball is at (kick_ball_x_m, ±kick_ball_y_m) in front of the
+//     foot on its side within line_up_tolerance_m, then stand and ask the walking controller for
+//     a kick with that foot (request_kick); once the kick has been played, approach again.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +64,16 @@ struct BallApproachConfig {
   int median_of = 5;
   /// Once reached, the robot stands until the ball is this much farther than stop_distance_m.
   double restart_margin_m = 0.15;
+  /// Kick the ball once reached (lining up first); false: stand before it.
+  bool kick = false;
+  /// Where the ball's centre must be for a kick, in the torso's ground frame: ahead of the torso
+  /// origin, and to the side of the kicking foot (the sole's centre line; docs/gait.md, "Kicks":
+  /// the kick test's ball, 20 mm ahead of the toe).
+  double kick_ball_x_m = 0.092;
+  double kick_ball_y_m = 0.041;
+  double line_up_tolerance_m = 0.012;  ///< on each of x and y
+  double line_up_gain_per_s = 1.0;     ///< step speed per metre of error
+  double line_up_max_speed_m_s = 0.03;
 };
 
 /// Where the robot's software believes the ball is, in the torso's ground frame G (origin below
@@ -86,6 +100,11 @@ class BallApproach : public Component {
   [[nodiscard]] Tick reached_at() const { return reached_at_; }
   /// When the ball was first seen (-1: never).
   [[nodiscard]] Tick first_seen_at() const { return first_seen_at_; }
+  /// Kicks asked for (with `kick` on) and the side of the last.
+  [[nodiscard]] int kicks_requested() const { return kicks_requested_; }
+  [[nodiscard]] KickSide last_kick_side() const { return kick_side_; }
+  /// True while lining up for a kick.
+  [[nodiscard]] bool lining_up() const { return step_ == Step::kLineUp; }
 
   /// The estimate for a centroid (640×480 px) seen by the left eye at eye angles (pan, tilt)
   /// and neck angles (yaw, pitch), rad, with the torso `torso_height_m` above the floor, leaning
@@ -95,8 +114,12 @@ class BallApproach : public Component {
                                     double torso_height_m, double torso_pitch_rad) const;
 
  private:
+  enum class Step { kApproach, kLineUp, kKick };
+
   void decide(std::int64_t edge);
   void act();
+  /// The line-up and kick part of the law; returns the command.
+  [[nodiscard]] WalkCommand line_up_and_kick();
 
   const RobotModel& model_;
   BallSighting latest_;  // the last sighting received
@@ -117,6 +140,10 @@ class BallApproach : public Component {
   Tick first_seen_at_ = -1;
   Tick last_seen_at_ = -1;
   double last_bearing_rad_ = 0.0;
+  Step step_ = Step::kApproach;
+  KickSide kick_side_ = KickSide::kLeft;
+  int kicks_requested_ = 0;
+  int kicks_done_at_request_ = 0;
   PeriodicEvent tick_;
 };
 

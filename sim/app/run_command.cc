@@ -186,6 +186,7 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
     f["ball_estimate_m"] = football->estimate().valid
                                ? nlohmann::ordered_json(football->estimate().distance_m)
                                : nlohmann::ordered_json();
+    f["kicks_requested"] = football->kicks_requested();
     summary["football"] = std::move(f);
   }
   summary["initial_base_height_m"] = recorder.initial_base_height_m();

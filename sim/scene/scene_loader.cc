@@ -56,13 +56,26 @@ const Keys kLinkKeys = {"between",
 const Keys kTrackingKeys = {"enabled",       "card",      "blob_class",  "min_pixels",
                             "eye_gain",      "neck_gain", "lost_frames", "scan_speed_deg_s",
                             "scan_range_deg"};
-const Keys kFootballKeys = {"enabled",         "card",
-                            "rate_hz",         "ball_radius_m",
-                            "stop_distance_m", "max_speed_m_s",
-                            "slow_distance_m", "turn_gain_per_s",
-                            "max_turn_deg_s",  "walk_bearing_deg",
-                            "search_after_s",  "search_turn_deg_s",
-                            "median_of",       "restart_margin_m"};
+const Keys kFootballKeys = {"enabled",
+                            "card",
+                            "rate_hz",
+                            "ball_radius_m",
+                            "stop_distance_m",
+                            "max_speed_m_s",
+                            "slow_distance_m",
+                            "turn_gain_per_s",
+                            "max_turn_deg_s",
+                            "walk_bearing_deg",
+                            "search_after_s",
+                            "search_turn_deg_s",
+                            "median_of",
+                            "restart_margin_m",
+                            "kick",
+                            "kick_ball_x_m",
+                            "kick_ball_y_m",
+                            "line_up_tolerance_m",
+                            "line_up_gain_per_s",
+                            "line_up_max_speed_m_s"};
 const Keys kMetricsKeys = {"gaze_target_m", "start_s", "rate_hz"};
 const Keys kVergenceKeys = {"enabled",        "card",
                             "gain",           "deadband_px",
@@ -1100,6 +1113,12 @@ class Reader {
     opt_number(football, "search_turn_deg_s", closed(0, 180), f.search_turn_deg_s);
     opt_int(football, "median_of", 1, 100, f.median_of);
     opt_number(football, "restart_margin_m", closed(0, 10), f.restart_margin_m);
+    opt_bool(football, "kick", f.kick);
+    opt_number(football, "kick_ball_x_m", closed(0, 1), f.kick_ball_x_m);
+    opt_number(football, "kick_ball_y_m", closed(0, 0.5), f.kick_ball_y_m);
+    opt_number(football, "line_up_tolerance_m", left_open(0, 0.5), f.line_up_tolerance_m);
+    opt_number(football, "line_up_gain_per_s", left_open(0, 20), f.line_up_gain_per_s);
+    opt_number(football, "line_up_max_speed_m_s", left_open(0, 0.1), f.line_up_max_speed_m_s);
     check_card(football, "football.card", f.card, scene);
     if (f.enabled &&
         (scene.robot.controller != RobotConfig::Controller::kWalk || !scene.tracking.enabled)) {

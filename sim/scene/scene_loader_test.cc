@@ -1780,10 +1780,13 @@ TEST(SceneFootball, KeysDefaultsValuesRoundTripAndErrors) {
   EXPECT_EQ(defaults.stop_distance_m, 0.18);
   EXPECT_EQ(defaults.max_speed_m_s, 0.08);
   EXPECT_EQ(defaults.median_of, 5);
+  EXPECT_FALSE(defaults.kick);
   const Scene scene = parse(m +
                             "football: { enabled: true, card: vision, stop_distance_m: 0.25, "
                             "max_speed_m_s: 0.05, max_turn_deg_s: 10, median_of: 3, "
-                            "restart_margin_m: 0.2 }\n");
+                            "restart_margin_m: 0.2, kick: true, kick_ball_x_m: 0.1, "
+                            "kick_ball_y_m: 0.05, line_up_tolerance_m: 0.02, "
+                            "line_up_gain_per_s: 2, line_up_max_speed_m_s: 0.04 }\n");
   const auto check = [](const BallApproachConfig& f) {
     EXPECT_TRUE(f.enabled);
     EXPECT_EQ(f.card, "vision");
@@ -1792,12 +1795,20 @@ TEST(SceneFootball, KeysDefaultsValuesRoundTripAndErrors) {
     EXPECT_EQ(f.max_turn_deg_s, 10.0);
     EXPECT_EQ(f.median_of, 3);
     EXPECT_EQ(f.restart_margin_m, 0.2);
+    EXPECT_TRUE(f.kick);
+    EXPECT_EQ(f.kick_ball_x_m, 0.1);
+    EXPECT_EQ(f.kick_ball_y_m, 0.05);
+    EXPECT_EQ(f.line_up_tolerance_m, 0.02);
+    EXPECT_EQ(f.line_up_gain_per_s, 2.0);
+    EXPECT_EQ(f.line_up_max_speed_m_s, 0.04);
   };
   check(scene.football);
   check(round_trip(scene).football);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"max_speed_m_s: 2", "football.max_speed_m_s: 2 is out of range (0, 1]"},
       {"median_of: 0", "football.median_of: 0 is out of range"},
+      {"line_up_tolerance_m: 0", "football.line_up_tolerance_m: 0 is out of range (0, 0.5]"},
+      {"kick: 1", "football.kick"},
       {"card: gpu", "football.card"},
       {"stop_distance: 1", "unknown key 'stop_distance'"}};
   for (const auto& [text, expected] : cases) {

@@ -520,6 +520,12 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "search_turn_deg_s: " + format_number(football.search_turn_deg_s));
   put(2, "median_of: " + std::to_string(football.median_of));
   put(2, "restart_margin_m: " + format_number(football.restart_margin_m));
+  put(2, "kick: " + boolean(football.kick));
+  put(2, "kick_ball_x_m: " + format_number(football.kick_ball_x_m));
+  put(2, "kick_ball_y_m: " + format_number(football.kick_ball_y_m));
+  put(2, "line_up_tolerance_m: " + format_number(football.line_up_tolerance_m));
+  put(2, "line_up_gain_per_s: " + format_number(football.line_up_gain_per_s));
+  put(2, "line_up_max_speed_m_s: " + format_number(football.line_up_max_speed_m_s));
 
   // Metrics.
   const GazeMetricsConfig& metrics = scene.metrics;
