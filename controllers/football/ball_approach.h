@@ -52,9 +52,11 @@ struct BallApproachConfig {
   double rate_hz = 10.0;          ///< decisions per second
   double ball_radius_m = 0.0325;  ///< the ball's centre height above the floor
   double stop_distance_m = 0.18;  ///< ball centre to torso, ground distance: reached
-  double max_speed_m_s = 0.08;    ///< the gait's 5-minute speed (docs/gait.md)
-  double slow_distance_m = 0.4;   ///< from here in, the speed falls linearly to 0.02 m/s
-  double turn_gain_per_s = 1.0;   ///< turn rate per radian of bearing
+  /// Forward speed far from the ball: the speed the walk to the ball was measured at
+  /// (docs/gait.md); the gait's 0.1 m/s gets there sooner (19.9 s against 22.6 s, seed 1).
+  double max_speed_m_s = 0.08;
+  double slow_distance_m = 0.4;  ///< from here in, the speed falls linearly to 0.02 m/s
+  double turn_gain_per_s = 1.0;  ///< turn rate per radian of bearing
   double max_turn_deg_s = 20.0;
   double walk_bearing_deg = 25.0;  ///< walk forward only while the ball is this close ahead
   double search_after_s = 3.0;
