@@ -144,6 +144,8 @@ tracking:
   enabled: true
 football:
   enabled: true
+  kick: false   # true: then line up and kick it, and go after it again (docs/gait.md); add
+                # duration_s: 40 to see it roll away (kicked at 26 s on seed 1)
 
 record:
   video:
