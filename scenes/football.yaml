@@ -145,7 +145,7 @@ tracking:
 football:
   enabled: true
   kick: false   # true: then line up and kick it, and go after it again (docs/gait.md); add
-                # duration_s: 40 to see it roll away (kicked at 26 s on seed 1)
+                # duration_s: 40 to see it roll away (kicked 27.2-32.2 s on seed 1)
 
 record:
   video:

@@ -163,8 +163,9 @@ TEST(FootballTest, SightingsAndNeckGoalsCrossTheLinkBetweenCards) {
 // the ball in front of the foot on the ball's side (kick_ball_x_m 92 mm ahead of the torso,
 // kick_ball_y_m 41 mm out: the kick test's ball, docs/gait.md "Kicks"), then asks for a kick with
 // that foot; the ball rolls away and the robot goes after it again. Judged by ground truth: where
-// the ball really was when the kick was asked for (within 30 mm of the target on each axis: the
-// estimate at 0.1–0.2 m is 1–3 cm off), that it went more than 1 m (the kick test's 1.4–1.7 m on
+// the ball really was when the kick motion started (within 20 mm of the target on each axis:
+// measured 9 and 10 mm, the estimate at 0.1–0.2 m reading 1–3 cm short and the closing step
+// after the request), that it went more than 1 m (the kick test's 1.4–1.7 m on
 // seed 1) within 20° of the robot's heading, no fall, and the robot walking towards it again.
 TEST(FootballTest, LinesUpAndKicksTheBall) {
   auto built = build_scene(
@@ -182,20 +183,22 @@ TEST(FootballTest, LinesUpAndKicksTheBall) {
     return Eigen::Vector2d(std::cos(yaw) * d.x() + std::sin(yaw) * d.y(),
                            -std::sin(yaw) * d.x() + std::cos(yaw) * d.y());
   };
-  Eigen::Vector2d at_request = Eigen::Vector2d::Zero();
-  double heading_at_request = 0.0;
-  Eigen::Vector3d p_WBall_at_request = Eigen::Vector3d::Zero();
+  Eigen::Vector2d at_start = Eigen::Vector2d::Zero();
+  double heading_at_start = 0.0;
+  Eigen::Vector3d p_WBall_at_start = Eigen::Vector3d::Zero();
   double requested_s = -1.0;
+  double started_s = -1.0;  // where the ball is judged: when the kick motion starts
   double kick_end_s = -1.0;
   double distance_at_kick_end = 0.0;
   for (int k = 1; k <= 4000; ++k) {
     built->sim->run_until(ticks_from_seconds(k * 0.01));
-    if (requested_s < 0 && f.kicks_requested() > 0) {
-      requested_s = k * 0.01;
-      at_request = ball_T();
+    if (requested_s < 0 && f.kicks_requested() > 0) requested_s = k * 0.01;
+    if (started_s < 0 && walk.kick_started_at()) {
+      started_s = k * 0.01;
+      at_start = ball_T();
       const Eigen::Isometry3d X_WT = built->physics->X_WBase();
-      heading_at_request = std::atan2(X_WT.linear()(1, 0), X_WT.linear()(0, 0));
-      p_WBall_at_request = built->physics->X_WObject(ball).translation();
+      heading_at_start = std::atan2(X_WT.linear()(1, 0), X_WT.linear()(0, 0));
+      p_WBall_at_start = built->physics->X_WObject(ball).translation();
     }
     if (kick_end_s < 0 && walk.kicks_done() > 0) {
       kick_end_s = k * 0.01;
@@ -203,21 +206,22 @@ TEST(FootballTest, LinesUpAndKicksTheBall) {
     }
   }
   ASSERT_GT(requested_s, 0.0) << "no kick asked for";
+  ASSERT_GT(started_s, 0.0) << "the kick did not start";
   ASSERT_GT(kick_end_s, 0.0) << "the kick was not played";
   const double side = f.last_kick_side() == KickSide::kLeft ? 1.0 : -1.0;
-  const Eigen::Vector3d travel = built->physics->X_WObject(ball).translation() - p_WBall_at_request;
+  const Eigen::Vector3d travel = built->physics->X_WObject(ball).translation() - p_WBall_at_start;
   const double direction =
-      std::remainder(std::atan2(travel.y(), travel.x()) - heading_at_request, 2 * M_PI);
+      std::remainder(std::atan2(travel.y(), travel.x()) - heading_at_start, 2 * M_PI);
   const double distance_end = ball_T().norm();
   std::printf(
-      "[ measured ] kick (%s) asked for at %.2f s with the ball at (%.3f, %+.3f) m from the "
-      "torso (target (%.3f, %+.3f)); played until %.2f s; the ball went %.2f m at %+.1f deg "
-      "from the heading; robot to ball %.2f m at the kick's end, %.2f m at 40 s\n",
-      side > 0 ? "left" : "right", requested_s, at_request.x(), at_request.y(),
+      "[ measured ] kick (%s) asked for at %.2f s, started at %.2f s with the ball at (%.3f, "
+      "%+.3f) m from the torso (target (%.3f, %+.3f)); played until %.2f s; the ball went %.2f m "
+      "at %+.1f deg from the heading; robot to ball %.2f m at the kick's end, %.2f m at 40 s\n",
+      side > 0 ? "left" : "right", requested_s, started_s, at_start.x(), at_start.y(),
       built->scene.football.kick_ball_x_m, side * built->scene.football.kick_ball_y_m, kick_end_s,
       std::hypot(travel.x(), travel.y()), direction / kDeg, distance_at_kick_end, distance_end);
-  EXPECT_NEAR(at_request.x(), built->scene.football.kick_ball_x_m, 0.03);
-  EXPECT_NEAR(at_request.y(), side * built->scene.football.kick_ball_y_m, 0.03);
+  EXPECT_NEAR(at_start.x(), built->scene.football.kick_ball_x_m, 0.02);
+  EXPECT_NEAR(at_start.y(), side * built->scene.football.kick_ball_y_m, 0.02);
   EXPECT_GT(std::hypot(travel.x(), travel.y()), 1.0);
   EXPECT_LT(std::abs(direction), 20 * kDeg);
   EXPECT_FALSE(walk.fell());

@@ -3,10 +3,14 @@
 // the servos' compliance, backlash and bus latency in the loop. Speeds, falls and fall margins
 // are measured from the physics ground truth (base pose), which the controller never sees.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -225,8 +229,10 @@ TEST(WalkTest, WalksAtTheCommandedSpeedOnEveryAxis) {
     for (int axis = 0; axis < 3; ++axis) {
       const double want = c.expected[axis];
       if (want != 0.0) {
-        // The brief's 20 %; the stride calibration (kImuWalkCommandScale) put seed 1 within 3 %.
-        EXPECT_NEAR(v[axis], want, 0.2 * std::abs(want)) << "axis " << axis;
+        // The brief asks for 20 %; the stride calibration (kImuWalkCommandScale) put seed 1
+        // within 3 %, so 10 % is held: without it the IMU walk overshoots by 12–22 % on every
+        // axis (docs/gait.md, "Stride calibration").
+        EXPECT_NEAR(v[axis], want, 0.1 * std::abs(want)) << "axis " << axis;
       } else {
         // Off-axis drift: under 2 cm/s sideways or forward, under 3°/s of turn.
         EXPECT_LT(std::abs(v[axis]), axis == 2 ? 3.0 * kDeg : 0.02) << "axis " << axis;
@@ -379,9 +385,9 @@ TEST(WalkTest, WalksFiveMinutesThroughItsWholeEnvelope) {
 // robot settling onto the floor), stops the gait, turns every servo's torque off, and holds no
 // goal any more: a goal from another controller is ignored.
 TEST(WalkTest, ARobotLyingOnItsBackIsDetectedAndGoesLimp) {
-  auto built = build_scene(load_scene(
-      "scenes/walk.yaml",
-      {command("vx_m_s: 0.1"), "robot.pose.pitch_deg=-90", "robot.pose.z_m=0.12"}));
+  auto built = build_scene(
+      load_scene("scenes/walk.yaml",
+                 {command("vx_m_s: 0.1"), "robot.pose.pitch_deg=-90", "robot.pose.z_m=0.12"}));
   built->sim->run_until(ticks_from_seconds(2.0));
   // Ground truth: the base lies within 20° of horizontal.
   EXPECT_LT(std::abs(built->physics->X_WBase().linear()(2, 2)), std::sin(20.0 * kDeg));
@@ -402,8 +408,46 @@ TEST(WalkTest, ARobotLyingOnItsBackIsDetectedAndGoesLimp) {
   EXPECT_EQ(servos, 20);
   const std::uint8_t neck_yaw_id = 19;  // docs/model.md, bus IDs
   EXPECT_FALSE(c->goal(neck_yaw_id).has_value());
-  EXPECT_NO_THROW(c->set_goal(neck_yaw_id, 512));
-  EXPECT_FALSE(c->goal(neck_yaw_id).has_value());
+  const double neck_goal_rad = c->goal_angle_rad("neck_yaw");
+  const std::int64_t packets = c->packets_sent();
+  EXPECT_NO_THROW(c->set_goal(neck_yaw_id, 700));  // 55° from the centre: would show
+  built->sim->run_until(ticks_from_seconds(2.5));
+  EXPECT_EQ(c->goal_angle_rad("neck_yaw"), neck_goal_rad);
+  EXPECT_EQ(c->packets_sent(), packets);  // nothing more on the bus
+  // An unknown ID or a leg servo is still refused.
+  EXPECT_THROW(c->set_goal(200, 512), SimError);
+}
+
+// The IMU balance (the default) on a robot model without a body IMU is refused at build time,
+// naming the scene, the model and the keys to change, instead of walking without balance.
+TEST(WalkScene, ImuBalanceWithoutABodyImuIsAnError) {
+  std::ifstream in(std::string(BUNNYSIM_SOURCE_DIR) + "/models/bunny.urdf");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string imu = "<bunny:imu name=\"body_imu\"";
+  ASSERT_NE(urdf.find(imu), std::string::npos);
+  urdf.replace(urdf.find(imu), imu.size(), "<bunny:imu name=\"other_imu\"");
+  for (std::size_t at = urdf.find("\"../meshes/"); at != std::string::npos;
+       at = urdf.find("\"../meshes/", at)) {
+    urdf.replace(at + 1, 2, std::string(BUNNYSIM_SOURCE_DIR));  // absolute mesh paths
+  }
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("walk_no_imu_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bunny.urdf") << urdf;
+  try {
+    build_scene(load_scene("scenes/walk.yaml", {"robot.model=" + (dir / "bunny.urdf").string()}));
+    ADD_FAILURE() << "built a walk with imu_balance on and no body IMU";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no body IMU"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("walk.yaml"), std::string::npos) << e.what();
+  }
+  // With the balance off (and the unscaled stride) it builds.
+  EXPECT_NO_THROW(build_scene(load_scene(
+      "scenes/walk.yaml", {"robot.model=" + (dir / "bunny.urdf").string(),
+                           "robot.walk.imu_balance=false", "robot.walk.command_scale=[1, 1, 1]"})));
+  std::filesystem::remove_all(dir);
 }
 
 // Same scene and seed, same run, to the last bit; another seed (another placement noise),

@@ -155,6 +155,7 @@ void BallApproach::act() {
         // Line up with the foot on the ball's side.
         step_ = Step::kLineUp;
         kick_side_ = b >= 0.0 ? KickSide::kLeft : KickSide::kRight;
+        line_up_started_at_ = now();
       }
     } else {
       reached_ = false;
@@ -189,6 +190,11 @@ WalkCommand BallApproach::line_up_and_kick() {
     }
     return stand;
   }
+  if (seconds_from_ticks(now() - line_up_started_at_) > config_.line_up_timeout_s) {
+    step_ = Step::kApproach;  // give up; the approach starts over
+    reached_ = false;
+    return stand;
+  }
   if (!estimate_.valid) {
     // Out of sight this close (below the eyes' view): stand and let the tracker find it; give
     // up lining up once the search would start.
@@ -210,6 +216,9 @@ WalkCommand BallApproach::line_up_and_kick() {
   const double error_y_m = y_m - side * config_.kick_ball_y_m;
   const double tolerance_m = config_.line_up_tolerance_m;
   if (std::abs(error_x_m) <= tolerance_m && std::abs(error_y_m) <= tolerance_m) {
+    // In place: ask for the kick now. The walking controller stops (a closing step) and kicks
+    // once it stands still; judging again after the stop does not work, because the estimate
+    // of a ball this close is not trusted then (it jumped by 5–10 cm while the feet closed).
     walk_.request_kick(kick_side_);
     ++kicks_requested_;
     kicks_done_at_request_ = walk_.kicks_done();

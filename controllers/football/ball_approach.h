@@ -27,8 +27,9 @@
 //     turn in place at search_turn towards where it was last seen (left at first);
 //   - with `kick` on, once reached: line up, stepping (vx, vy) at line_up_gain times the error
 //     (the heading kept) until the ball is at (kick_ball_x_m, ±kick_ball_y_m) in front of the
-//     foot on its side within line_up_tolerance_m, then stand and ask the walking controller for
-//     a kick with that foot (request_kick); once the kick has been played, approach again.
+//     foot on its side within line_up_tolerance_m; then ask the walking controller for a kick
+//     with that foot (request_kick: it stops, then kicks); once the kick has been played,
+//     approach again. A line-up not done within line_up_timeout_s is given up (approach).
 #pragma once
 
 #include <cstdint>
@@ -73,9 +74,10 @@ struct BallApproachConfig {
   /// the kick test's ball, 20 mm ahead of the toe).
   double kick_ball_x_m = 0.092;
   double kick_ball_y_m = 0.041;
-  double line_up_tolerance_m = 0.012;  ///< on each of x and y
-  double line_up_gain_per_s = 1.0;     ///< step speed per metre of error
-  double line_up_max_speed_m_s = 0.03;
+  double line_up_tolerance_m = 0.012;   ///< on each of x and y
+  double line_up_gain_per_s = 1.0;      ///< step speed per metre of error
+  double line_up_max_speed_m_s = 0.03;  ///< the largest lining-up step speed, forward or sideways
+  double line_up_timeout_s = 20.0;      ///< a line-up not done by then is given up
 };
 
 /// Where the robot's software believes the ball is, in the torso's ground frame G (origin below
@@ -146,6 +148,7 @@ class BallApproach : public Component {
   KickSide kick_side_ = KickSide::kLeft;
   int kicks_requested_ = 0;
   int kicks_done_at_request_ = 0;
+  Tick line_up_started_at_ = 0;
   PeriodicEvent tick_;
 };
 

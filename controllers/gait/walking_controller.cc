@@ -180,20 +180,29 @@ void WalkingController::set_goal(std::uint8_t id, std::uint16_t position) {
     throw config_error(name(), "set_goal(" + std::to_string(id) +
                                    "): the start-up READs have not returned yet (see goal())");
   }
-  // After a fall every servo's torque is off and no goal is written any more (docs/gait.md).
-  if (stage_ == WalkStage::kFallen) return;
   for (Servo& s : servos_) {
     if (s.id != id) continue;
     if (s.walk_index >= 0) {
       throw config_error(name(), "set_goal(" + std::to_string(id) + "): servo of joint '" +
                                      s.joint + "' is moved by the gait");
     }
+    // After a fall every servo's torque is off and no goal is written any more (docs/gait.md).
+    if (stage_ == WalkStage::kFallen) return;
     // The crouch blends towards stance_rad; afterwards goal_rad is sent as it is.
     s.stance_rad = s.zero_offset_rad + s.direction * (position - kCentreStep) * kRadPerStep;
     if (stage_ == WalkStage::kWalking) s.goal_rad = s.stance_rad;
     return;
   }
   throw config_error(name(), "set_goal(" + std::to_string(id) + "): no AX-12+ of that ID");
+}
+
+bool WalkingController::standing_still() const {
+  if (stage_ != WalkStage::kWalking || kicking_) return false;
+  const PlannedStep& now_step = generator_.plan().front();
+  const WalkOutput& g = generator_.output();
+  constexpr double kAtRestMps = 0.002;
+  return now_step.kind == PlannedStep::Kind::kStand && now_step.end_cycle == PlannedStep::kNever &&
+         g.cycle >= now_step.start_cycle + now_step.ds_cycles && g.v_WCom_mps.norm() < kAtRestMps;
 }
 
 std::optional<std::uint16_t> WalkingController::goal(std::uint8_t id) const {
@@ -477,12 +486,8 @@ void WalkingController::walk_cycle() {
   // centre of mass at rest; until then the gait is told to stop. While it plays the generator
   // is not stepped, and it goes on from the very stance the kick ends in.
   if (!kicking_ && kick_request_) {
-    const PlannedStep& now_step = generator_.plan().front();
-    const WalkOutput& g = generator_.output();
-    constexpr double kAtRestMps = 0.002;
-    if (now_step.kind == PlannedStep::Kind::kStand && now_step.end_cycle == PlannedStep::kNever &&
-        g.cycle >= now_step.start_cycle + now_step.ds_cycles && g.v_WCom_mps.norm() < kAtRestMps) {
-      kick_.start(*kick_request_, g);
+    if (standing_still()) {
+      kick_.start(*kick_request_, generator_.output());
       kick_request_.reset();
       kicking_ = true;
       kick_started_at_ = t;

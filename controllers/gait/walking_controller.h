@@ -179,6 +179,9 @@ class WalkingController : public Component, public ServoGoalOwner {
   [[nodiscard]] const std::optional<KickSide>& pending_kick() const { return kick_request_; }
   /// True while a kick plays (stage() stays kWalking).
   [[nodiscard]] bool kicking() const { return kicking_; }
+  /// True while walking (not kicking) with the generator standing on both feet, nothing
+  /// planned and its centre of mass at rest (under 2 mm/s): where a kick asked for starts.
+  [[nodiscard]] bool standing_still() const;
   /// Kicks played to their end so far.
   [[nodiscard]] int kicks_done() const { return kicks_done_; }
   /// Control edge (its time) of the first cycle of the last kick started; nullopt before.

@@ -420,7 +420,7 @@ TEST(Ax12AlarmTest, StalledServoHeatsAndShutsDownOnOverheating) {
   EXPECT_LT(servo.temperature_c(), hot_c - 5.0);
   // The peak is the temperature the shutdown fired at (the reading rounds above 70 °C), kept
   // while the winding cools.
-  EXPECT_GE(servo.peak_temperature_c(), 70.0);
+  EXPECT_NEAR(servo.peak_temperature_c(), 70.5, 0.05);
   EXPECT_GT(servo.peak_temperature_c(), hot_c);
 }
 

@@ -360,6 +360,17 @@ std::unique_ptr<BuiltScene> build_scene(const Scene& scene) {
           [imu]() -> std::optional<BodyImuSample> { return imu->sensor().last_sample(); });
     }
   }
+  if (built->walk_controller != nullptr && built->body_imu == nullptr &&
+      scene.robot.walk.imu_balance) {
+    // The default balance needs the body IMU; without one it would silently not balance, and the
+    // stride calibration (measured with it) would not fit.
+    ErrorContext where;
+    where.file = scene.source_path;
+    throw SimError("robot.walk.imu_balance is true, but the robot model " + model.source_path() +
+                       " has no body IMU (a <bunny:imu name=\"body_imu\"> element); give "
+                       "robot.walk.imu_balance: false and robot.walk.command_scale: [1, 1, 1]",
+                   where);
+  }
   for (const ProcessorCardConfig& card : scene.processors) {
     built->processors.push_back(&sim.add<ProcessorCard>(card.name, card));
   }

@@ -75,7 +75,8 @@ const Keys kFootballKeys = {"enabled",
                             "kick_ball_y_m",
                             "line_up_tolerance_m",
                             "line_up_gain_per_s",
-                            "line_up_max_speed_m_s"};
+                            "line_up_max_speed_m_s",
+                            "line_up_timeout_s"};
 const Keys kMetricsKeys = {"gaze_target_m", "start_s", "rate_hz"};
 const Keys kVergenceKeys = {"enabled",        "card",
                             "gain",           "deadband_px",
@@ -1119,6 +1120,7 @@ class Reader {
     opt_number(football, "line_up_tolerance_m", left_open(0, 0.5), f.line_up_tolerance_m);
     opt_number(football, "line_up_gain_per_s", left_open(0, 20), f.line_up_gain_per_s);
     opt_number(football, "line_up_max_speed_m_s", left_open(0, 0.1), f.line_up_max_speed_m_s);
+    opt_number(football, "line_up_timeout_s", left_open(0, 1e5), f.line_up_timeout_s);
     check_card(football, "football.card", f.card, scene);
     if (f.enabled &&
         (scene.robot.controller != RobotConfig::Controller::kWalk || !scene.tracking.enabled)) {

@@ -1781,12 +1781,13 @@ TEST(SceneFootball, KeysDefaultsValuesRoundTripAndErrors) {
   EXPECT_EQ(defaults.max_speed_m_s, 0.08);
   EXPECT_EQ(defaults.median_of, 5);
   EXPECT_FALSE(defaults.kick);
-  const Scene scene = parse(m +
-                            "football: { enabled: true, card: vision, stop_distance_m: 0.25, "
-                            "max_speed_m_s: 0.05, max_turn_deg_s: 10, median_of: 3, "
-                            "restart_margin_m: 0.2, kick: true, kick_ball_x_m: 0.1, "
-                            "kick_ball_y_m: 0.05, line_up_tolerance_m: 0.02, "
-                            "line_up_gain_per_s: 2, line_up_max_speed_m_s: 0.04 }\n");
+  const Scene scene =
+      parse(m +
+            "football: { enabled: true, card: vision, stop_distance_m: 0.25, "
+            "max_speed_m_s: 0.05, max_turn_deg_s: 10, median_of: 3, "
+            "restart_margin_m: 0.2, kick: true, kick_ball_x_m: 0.1, "
+            "kick_ball_y_m: 0.05, line_up_tolerance_m: 0.02, "
+            "line_up_gain_per_s: 2, line_up_max_speed_m_s: 0.04, line_up_timeout_s: 9 }\n");
   const auto check = [](const BallApproachConfig& f) {
     EXPECT_TRUE(f.enabled);
     EXPECT_EQ(f.card, "vision");
@@ -1801,6 +1802,7 @@ TEST(SceneFootball, KeysDefaultsValuesRoundTripAndErrors) {
     EXPECT_EQ(f.line_up_tolerance_m, 0.02);
     EXPECT_EQ(f.line_up_gain_per_s, 2.0);
     EXPECT_EQ(f.line_up_max_speed_m_s, 0.04);
+    EXPECT_EQ(f.line_up_timeout_s, 9.0);
   };
   check(scene.football);
   check(round_trip(scene).football);

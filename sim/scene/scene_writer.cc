@@ -526,6 +526,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
   put(2, "line_up_tolerance_m: " + format_number(football.line_up_tolerance_m));
   put(2, "line_up_gain_per_s: " + format_number(football.line_up_gain_per_s));
   put(2, "line_up_max_speed_m_s: " + format_number(football.line_up_max_speed_m_s));
+  put(2, "line_up_timeout_s: " + format_number(football.line_up_timeout_s));
 
   // Metrics.
   const GazeMetricsConfig& metrics = scene.metrics;

@@ -202,10 +202,10 @@ BodyImuSensor::BodyImuSensor(Simulator& sim, std::string name, const PhysicsWorl
              find_sensor_mount(model, sensor_name, SensorMount::Type::kImu, "IMU", "bunny:imu")),
       sensor_(params, RandomStream(rng())),
       step_(*this, this->name() + ".step", Phase::kSense,
-            ClockDomain("physics", physics.step_period()), [this, &physics](std::int64_t) {
-              if (mount_.sample(physics.step_period())) {
-                sensor_.update(mount_.w_S_rad_s(), mount_.specific_force_S(),
-                               physics.step_period());
+            ClockDomain("physics", physics.step_period()),
+            [this, dt = physics.step_period()](std::int64_t) {
+              if (mount_.sample(dt)) {
+                sensor_.update(mount_.w_S_rad_s(), mount_.specific_force_S(), dt);
               }
             }) {}
 

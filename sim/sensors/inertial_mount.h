@@ -24,8 +24,11 @@ class PhysicsWorld;
                                                    SensorMount::Type type, const std::string& what,
                                                    const std::string& element);
 
+/// The mount point's motion, sampled once per physics step (the sensor components call
+/// sample() after every step).
 class InertialMount {
  public:
+  /// A sensor fixed at `mount` (its link and X_LS) of the robot in `physics`.
   InertialMount(const PhysicsWorld& physics, const SensorMount& mount);
 
   /// Takes the physics state now. The first call only records the mount's velocity and returns

@@ -13,9 +13,10 @@ SkullAccelerometer::SkullAccelerometer(Simulator& sim, std::string name,
                                         "accelerometer", "bunny:accelerometer")),
       sensor_(params, RandomStream(rng())),
       step_(*this, this->name() + ".step", Phase::kSense,
-            ClockDomain("physics", physics.step_period()), [this, &physics](std::int64_t) {
-              if (mount_.sample(physics.step_period())) {
-                sensor_.update(mount_.specific_force_S(), physics.step_period());
+            ClockDomain("physics", physics.step_period()),
+            [this, dt = physics.step_period()](std::int64_t) {
+              if (mount_.sample(dt)) {
+                sensor_.update(mount_.specific_force_S(), dt);
               }
             }) {}
 
