@@ -29,21 +29,18 @@ Eigen::Isometry3d InertialMount::X_WS() const {
   return physics_.X_WL(link_) * X_LS_;
 }
 
-Eigen::Vector3d InertialMount::mount_velocity_W() const {
-  const Twist twist = physics_.link_twist(link_);
-  const Eigen::Vector3d r_W =
-      physics_.X_WL(link_).linear() * X_LS_.translation();  // origin → mount
-  return twist.v_W_m_s + twist.w_W_rad_s.cross(r_W);
-}
-
 bool InertialMount::sample(Tick dt) {
-  const Eigen::Vector3d v_W = mount_velocity_W();
+  // One read of the link's pose and twist per step serves the velocity, the frame and the rate.
+  const Eigen::Isometry3d X_WL = physics_.X_WL(link_);
+  const Twist twist = physics_.link_twist(link_);
+  const Eigen::Vector3d r_W = X_WL.linear() * X_LS_.translation();  // link origin → mount
+  const Eigen::Vector3d v_W = twist.v_W_m_s + twist.w_W_rad_s.cross(r_W);
   const bool stepped = has_last_;
   if (stepped) {
     const Eigen::Vector3d a_W = (v_W - last_velocity_W_) / seconds_from_ticks(dt);
-    const Eigen::Matrix3d R_SW = X_WS().linear().transpose();
+    const Eigen::Matrix3d R_SW = (X_WL * X_LS_).linear().transpose();
     specific_force_S_ = R_SW * (a_W - gravity_W_m_s2_);
-    w_S_rad_s_ = R_SW * physics_.link_twist(link_).w_W_rad_s;
+    w_S_rad_s_ = R_SW * twist.w_W_rad_s;
   }
   last_velocity_W_ = v_W;
   has_last_ = true;

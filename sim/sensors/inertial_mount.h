@@ -45,8 +45,6 @@ class InertialMount {
   [[nodiscard]] const Eigen::Vector3d& w_S_rad_s() const { return w_S_rad_s_; }
 
  private:
-  [[nodiscard]] Eigen::Vector3d mount_velocity_W() const;
-
   const PhysicsWorld& physics_;
   int link_ = -1;
   Eigen::Isometry3d X_LS_ = Eigen::Isometry3d::Identity();
