@@ -3,19 +3,23 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <thread>
 
 #include "cli_runner.h"
@@ -116,6 +120,178 @@ TEST(CliTest, BadInputIsRejectedWithTheFileNamedAndNothingWritten) {
     EXPECT_EQ(run.exit_code, 1) << file;
     EXPECT_FALSE(fs::exists(out)) << file << " left a run folder";
   }
+}
+
+/// Runs bunnysim with `args` in the background; a run still going after `timeout_ms` (a hang) is
+/// killed and fails the test.
+CommandResult run_within(const std::vector<std::string>& args, int timeout_ms = 60'000) {
+  BackgroundRun run(args);
+  const std::optional<CommandResult> result = run.wait(timeout_ms);
+  if (!result) {
+    ADD_FAILURE() << "bunnysim " << args.at(0) << " " << args.at(1) << " still runs after "
+                  << timeout_ms << " ms";
+    return {};
+  }
+  return *result;
+}
+
+/// models/bunny.urdf with `from` replaced by `to` (once), written to `path` with its mesh paths
+/// made absolute so that the copy loads from any folder.
+void write_bunny_variant(const std::string& path, const std::string& from, const std::string& to) {
+  std::string urdf = read_file("models/bunny.urdf");
+  ASSERT_NE(urdf.find(from), std::string::npos) << from;
+  urdf.replace(urdf.find(from), from.size(), to);
+  const std::string relative = "filename=\"../meshes/";
+  const std::string absolute = "filename=\"" + fs::absolute("meshes").string() + "/";
+  for (auto at = urdf.find(relative); at != std::string::npos; at = urdf.find(relative, at)) {
+    urdf.replace(at, relative.size(), absolute);
+  }
+  std::ofstream(path) << urdf;
+}
+
+// Inputs a fuzzing campaign found to crash (stack overflow, bad_alloc, uncaught exceptions, ODE
+// aborting the process) or hang `check` and `run`: each now exits 1 with an error naming the
+// file, and `check` and `run` of a scene report the same error.
+TEST(CliTest, FuzzedScenesAndModelsFailCleanlyInCheckAndRun) {
+  ScratchDir scratch("fuzzed");
+  const std::string model = fs::absolute("models/bunny.urdf").string();
+  struct Case {
+    std::string name;  ///< file in the scratch folder
+    std::string text;  ///< its content (a scene), or "" for a URDF written by write_bunny_variant
+    std::string from, to;
+    std::string phrase;  ///< part of the error
+  };
+  std::string bomb = "l0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    bomb += "l" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i)
+      bomb += (i > 0 ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  const std::string camera = "width=\"640\" height=\"480\"";
+  const std::vector<Case> cases = {
+      {"self_alias.yaml", "a: &a [*a]\nrobot: { model: " + model + " }\n", "", "",
+       "self_alias.yaml:1:8: the alias '*a' is inside the value it refers to"},
+      {"robot_alias.yaml", "robot: &r\n  model: " + model + "\n  pose: *r\n", "", "",
+       "robot_alias.yaml:3:9: the alias '*r' is inside the value it refers to"},
+      {"bomb.yaml", bomb + "robot: { model: " + model + " }\n", "", "",
+       "bomb.yaml:5:45: the alias '*a3' brings the values copied by aliases to more than 100000"},
+      {"str.yaml", "duration_s: !!str 5\nrobot: { model: " + model + " }\n", "", "",
+       "str.yaml:1:13: duration_s: expected a number, got the string \"5\" (tagged !!str)"},
+      {"loop.urdf", "", "</robot>",
+       "<joint name=\"loop\" type=\"fixed\"><parent link=\"l_foot\"/><child link=\"l_hip\"/>"
+       "</joint>\n</robot>",
+       "joint 'loop': link 'l_hip' already has parent joint 'l_hip_roll'"},
+      {"huge_camera.urdf", "", camera, "width=\"100000\" height=\"100000\"",
+       "image size 100000x100000 is too large (expected width, height at most 2048)"},
+      {"long_camera.urdf", "", camera, "width=\"2147483647\" height=\"2\"",
+       "image size 2147483647x2 is too large"},
+      {"slow_camera.urdf", "", "fps=\"30\"", "fps=\"1e-9\"",
+       "fps 1e-09 is out of range for image size 640x480 (expected 0.01 to 30.0117"},
+      {"fast_camera.urdf", "", "fps=\"30\"", "fps=\"60\"", "fps 60 is out of range"},
+      {"far_origin.urdf", "", "<origin xyz=\"0.000000 0.000000 -0.050000\" rpy=\"0 0 0\"/>",
+       "<origin xyz=\"1e300 0 0\" rpy=\"0 0 0\"/>",
+       "joint 'l_hip_roll': origin xyz=\"1e+300 0 0\" is more than 1000 m"},
+      {"tiny_box.urdf", "", "<box size=\"0.101000 0.061000 0.008000\"/>",
+       "<box size=\"1e-300 1e-300 1e-300\"/>", "box size x 1e-300 m is out of range"},
+      {"mesh_scale.urdf", "", "<mesh filename=\"../meshes/l_foot.obj\"/>",
+       "<mesh filename=\"../meshes/l_foot.obj\" scale=\"1e300 1e300 1e300\"/>",
+       "mesh scale 1e+300 1e+300 1e+300 is out of range"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::string file = scratch.sub(c.name);
+    if (c.text.empty()) {
+      write_bunny_variant(file, c.from, c.to);
+      const CommandResult check = run_within({"check", file});
+      EXPECT_EQ(check.exit_code, 1);
+      EXPECT_NE(check.err.find(file + ":"), std::string::npos) << check.err;
+      EXPECT_NE(check.err.find(c.phrase), std::string::npos) << check.err;
+      // A scene on the model: `check` and `run` refuse it alike.
+      file = scratch.sub(c.name + ".yaml");
+      std::ofstream(file) << "robot: { model: " << c.name << " }\ncameras: { enabled: true }\n";
+    } else {
+      std::ofstream(file) << c.text;
+    }
+    const CommandResult check = run_within({"check", file});
+    EXPECT_EQ(check.exit_code, 1);
+    EXPECT_NE(check.err.find(c.phrase), std::string::npos) << check.err;
+    const std::string out = scratch.sub("run");
+    const CommandResult run = run_within({"run", file, "--out", out, "--progress", "none"});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(run.err, check.err);
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// Gains of 1e300 overflowed within one ODE step: ODE aborted the process (exit 134).
+TEST(CliTest, AbsurdPdGainsAreRefusedBeforeOdeSeesThem) {
+  ScratchDir scratch("pd");
+  const CommandResult run =
+      run_within({"run", "scenes/stand.yaml", "--set", "robot.actuation=pd", "--set",
+                  "robot.pd.kp_Nm_per_rad=1e300", "--set", "robot.pd.max_torque_Nm=1e300", "--out",
+                  scratch.sub("run"), "--progress", "none"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("bunnysim: error: --set: robot.pd.kp_Nm_per_rad: 1e300 is out of range "
+                         "[0, 1000] (from --set robot.pd.kp_Nm_per_rad=1e300)"),
+            std::string::npos)
+      << run.err;
+}
+
+// /dev/zero was read until bad_alloc; `check` of a FIFO blocked for ever.
+TEST(CliTest, DevicesAndFifosAreNotSceneFiles) {
+  ScratchDir scratch("fifo");
+  const std::string fifo = scratch.sub("f.yaml");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"check", fifo},
+        {"run", fifo, "--out", scratch.sub("run"), "--progress", "none"},
+        {"run", "/dev/zero", "--out", scratch.sub("run"), "--progress", "none"}}) {
+    const CommandResult result = run_within(args, 20'000);
+    EXPECT_EQ(result.exit_code, 1) << args[1];
+    EXPECT_NE(result.err.find(args[1] + ": cannot read the scene file: not a regular file"),
+              std::string::npos)
+        << result.err;
+  }
+  EXPECT_FALSE(fs::exists(scratch.sub("run")));
+}
+
+// An empty scene run with --duration (the override duration_s=...) was blamed on --set.
+TEST(CliTest, AMissingModelIsTheScenesFault) {
+  ScratchDir scratch("blame");
+  const std::string scene = scratch.sub("empty.yaml");
+  std::ofstream(scene) << "# no robot\n";
+  const CommandResult run = run_within(
+      {"run", scene, "--duration", "1", "--out", scratch.sub("run"), "--progress", "none"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(scene + ":1:1: missing key 'robot.model'"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("--set"), std::string::npos) << run.err;
+}
+
+// --seed is read as --set seed=N is (docs/cli.md): CLI11's own conversion took "-1",
+// "18446744073709551616" and "99999999999999999999999" for 2^64 - 1 and '' for no seed.
+TEST(CliTest, SeedIsReadAsTheSeedOverrideIs) {
+  ScratchDir scratch("seed");
+  for (const std::string text :
+       {"-1", "18446744073709551616", "99999999999999999999999", "", "abc"}) {
+    for (const char* command : {"run", "snapshot"}) {
+      const CommandResult result =
+          run_within({command, "scenes/stand.yaml", "--seed", text, "--out", scratch.sub("bad")});
+      EXPECT_EQ(result.exit_code, 2) << command << " --seed '" << text << "'";
+      EXPECT_NE(result.err.find("bunnysim: error: --seed: "), std::string::npos) << result.err;
+    }
+  }
+  EXPECT_NE(run_within({"run", "scenes/stand.yaml", "--seed", "-1"})
+                .err.find("--seed: -1 is out of range [0, 18446744073709551615]"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(scratch.sub("bad")));
+  const std::string out = scratch.sub("max");
+  const CommandResult max =
+      run_within({"run", "scenes/stand.yaml", "--duration", "0.01", "--seed",
+                  "18446744073709551615", "--out", out, "--progress", "none"});
+  ASSERT_EQ(max.exit_code, 0) << max.err;
+  EXPECT_EQ(read_json(out + "/manifest.json")["seed"].get<std::uint64_t>(),
+            18446744073709551615ULL);
 }
 
 TEST(CliTest, SceneErrorsFoundWithTheModelNameTheSceneLine) {

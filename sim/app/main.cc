@@ -1,9 +1,33 @@
 // bunnysim: the command line (docs/cli.md).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include "sim/app/commands.h"
 #include "sim/app/version.h"
+#include "sim/core/error.h"
+#include "sim/scene/scene_loader.h"
+
+namespace {
+
+/// Reads the text of `--seed` into `seed` when the option was given; false (with the error
+/// printed) when it is not a seed. The text is read as `--set seed=N` reads it: CLI11's own
+/// integer conversion would take "-1" and "1e30" for 2^64 - 1 without a word.
+bool read_seed(const CLI::Option& option, const std::string& text,
+               std::optional<std::uint64_t>& seed) {
+  if (option.count() == 0) return true;
+  try {
+    seed = bunnysim::parse_seed(text);
+    return true;
+  } catch (const bunnysim::SimError& error) {
+    std::cerr << "bunnysim: error: " << error.message() << "\n";
+    return false;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using bunnysim::ProgressReporter;
@@ -19,7 +43,9 @@ int main(int argc, char** argv) {
       ->required();
   run_cmd->add_option("--duration", run.duration_s, "Simulated seconds (overrides duration_s)")
       ->check(CLI::PositiveNumber);
-  run_cmd->add_option("--seed", run.seed, "Random seed (overrides seed)");
+  std::string run_seed;
+  const CLI::Option* run_seed_option =
+      run_cmd->add_option("--seed", run_seed, "Random seed, 0 to 2^64 - 1 (overrides seed)");
   run_cmd->add_option("--out", run.out_dir,
                       "Run folder to write (default: runs/<scene>-<date>-<time>)");
   run_cmd
@@ -49,7 +75,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   snapshot_cmd->add_option("--at", snapshot.at_s, "Simulated time of the snapshot, s (default 0)");
-  snapshot_cmd->add_option("--seed", snapshot.seed, "Random seed (overrides seed)");
+  std::string snapshot_seed;
+  const CLI::Option* snapshot_seed_option = snapshot_cmd->add_option(
+      "--seed", snapshot_seed, "Random seed, 0 to 2^64 - 1 (overrides seed)");
   snapshot_cmd->add_option("--out", snapshot.out_dir, "Folder to write into (created)")->required();
   snapshot_cmd->add_option(
       "--set", snapshot.overrides,
@@ -63,6 +91,7 @@ int main(int argc, char** argv) {
   }
 
   if (*run_cmd) {
+    if (!read_seed(*run_seed_option, run_seed, run.seed)) return bunnysim::kExitUsage;
     run.command_line.assign(argv, argv + argc);
     if (progress == "auto") {
       run.progress = ProgressReporter::style_for_stream(stderr);
@@ -73,6 +102,11 @@ int main(int argc, char** argv) {
     }
     return bunnysim::run_command(run);
   }
-  if (*snapshot_cmd) return bunnysim::snapshot_command(snapshot);
+  if (*snapshot_cmd) {
+    if (!read_seed(*snapshot_seed_option, snapshot_seed, snapshot.seed)) {
+      return bunnysim::kExitUsage;
+    }
+    return bunnysim::snapshot_command(snapshot);
+  }
   return bunnysim::check_command(check_path);
 }

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,7 @@
 #include <unordered_map>
 
 #include "sim/core/error.h"
+#include "sim/core/time.h"
 #include "sim/model/robot_model.h"
 
 namespace bunnysim {
@@ -41,6 +43,34 @@ constexpr double kInertiaTolerance = 1e-3;
 // Dynamixel protocol 1.0: IDs 0..253 address one servo, 254 (0xFE) is the broadcast ID.
 constexpr int kMaxDynamixelId = 253;
 const Eigen::Vector4d kDefaultRgba(0.7, 0.7, 0.7, 1.0);
+
+// Lengths of a model (docs/model.md, "Limits"): every origin within 1 km of its frame, every
+// shape and mesh between 1 µm and 1 km. Beyond them ODE's arithmetic overflows or degenerates
+// within a step (a joint origin at 1e300 m aborts the process in ODE's dxNormalize4).
+constexpr double kMaxOffsetM = 1000.0;
+constexpr double kMinShapeM = 1e-6;
+constexpr double kMaxShapeM = 1000.0;
+// Masses (kg), principal moments of inertia (kg·m²) and joint efforts (N·m or N) likewise: a link
+// of 1e300 kg or 1e300 kg·m² aborts ODE in its first step, one of 1e-300 gives it infinite speeds.
+constexpr double kMinMassKg = 1e-6;
+constexpr double kMaxMassKg = 1e4;
+constexpr double kMinInertiaKgM2 = 1e-15;
+constexpr double kMaxInertiaKgM2 = 1e6;
+constexpr double kMaxEffort = 1e4;
+
+// Cameras (docs/model.md, "Limits"): what the renderer and the OV7670 frame timing of the camera
+// rig take (sim/sensors/camera_rig.cc, camera_timing_config(); ov7670_timing.h). A width is
+// whole YUYV pixel pairs; 2048 x 2048 keeps a stereo rig's frames within about 400 MB.
+constexpr int kMaxCameraSidePx = 2048;
+constexpr double kMinCameraFps = 0.01;
+// The OV7670 timing: a 24 MHz pixel clock, 2 PCLK a pixel, lines of the image width plus 144
+// pixels of blanking (at least 784) and frames of the image height plus 30 lines (at least 510).
+constexpr double kCameraPclkHz = 24.0e6;
+constexpr int kCameraPclkPerPixel = 2;
+constexpr int kCameraBlankingPixels = 144;
+constexpr int kCameraMinLinePixels = 784;
+constexpr int kCameraBlankingLines = 30;
+constexpr int kCameraMinFrameLines = 510;
 
 // ---------------------------------------------------------------------------------------------
 // Numbers in attribute values: strict, locale-independent, the whole text must be consumed.
@@ -107,6 +137,15 @@ Eigen::Matrix3d rpy_to_rotation(const Eigen::Vector3d& rpy) {
           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+// The frame of one camera's image (its lines and blanking) in ticks, as the camera rig times it:
+// a frame period shorter than this cannot be kept.
+Tick camera_frame_lines_ticks(int width_px, int height_px) {
+  const Tick pclk_ticks = std::llround(static_cast<double>(kTicksPerSecond) / kCameraPclkHz);
+  const Tick line_pixels = std::max(kCameraMinLinePixels, width_px + kCameraBlankingPixels);
+  const Tick frame_lines = std::max(kCameraMinFrameLines, height_px + kCameraBlankingLines);
+  return frame_lines * line_pixels * kCameraPclkPerPixel * pclk_ticks;
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -273,6 +312,23 @@ class RobotModelBuilder {
     throw SimError(message, context);
   }
 
+  // An <origin> as urdfdom read it: finite, and within kMaxOffsetM of the frame it is given in
+  // (`frame` names it: "the parent link's frame").
+  void check_origin(const urdf::Pose& pose, const std::string& what, const std::string& frame,
+                    int line) const {
+    const Eigen::Vector3d p(pose.position.x, pose.position.y, pose.position.z);
+    const Eigen::Vector4d q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+    if (!p.allFinite() || !q.allFinite() || !(q.norm() > 0.0)) {
+      fail(what + "origin is not finite (expected finite xyz and rpy)", line);
+    }
+    if (p.cwiseAbs().maxCoeff() > kMaxOffsetM) {
+      fail(what + "origin xyz=\"" + format_number(p.x()) + " " + format_number(p.y()) + " " +
+               format_number(p.z()) + "\" is more than " + format_number(kMaxOffsetM) + " m from " +
+               frame + " (expected each coordinate within ±" + format_number(kMaxOffsetM) + " m)",
+           line);
+    }
+  }
+
   // --- XML syntax and the element index --------------------------------------------------------
 
   void parse_xml() {
@@ -395,6 +451,12 @@ class RobotModelBuilder {
                " kg is not positive (expected <mass value> > 0)",
            mass_line);
     }
+    if (in.mass > 0.0 && (in.mass < kMinMassKg || in.mass > kMaxMassKg)) {
+      fail(what + "mass " + format_number(in.mass) + " kg is out of range (expected " +
+               format_number(kMinMassKg) + " to " + format_number(kMaxMassKg) +
+               " kg, or 0 for a massless link)",
+           mass_line);
+    }
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!I.allFinite()) fail(what + "inertia has a non-finite entry", inertia_line);
@@ -410,6 +472,9 @@ class RobotModelBuilder {
     }
 
     // Inertia about the COM in link axes: I_L = R · I · Rᵀ, R the inertial origin's rotation.
+    check_origin(
+        in.origin, what + "<inertial> ", "the link's frame",
+        line_of(inertial_xml ? inertial_xml->FirstChildElement("origin") : nullptr, inertial_line));
     const Eigen::Isometry3d X_LI = to_isometry(in.origin);
     link->inertial.mass_kg = in.mass;
     link->inertial.p_LCm = X_LI.translation();
@@ -426,6 +491,11 @@ class RobotModelBuilder {
     if (!(m[0] > 0.0) || m[0] <= 1e-12 * m[2]) {
       fail(what + "inertia is not positive definite (principal moments " + moments +
                "; expected all > 0)",
+           line);
+    }
+    if (m[0] < kMinInertiaKgM2 || m[2] > kMaxInertiaKgM2) {
+      fail(what + "inertia is out of range (principal moments " + moments + "; expected " +
+               format_number(kMinInertiaKgM2) + " to " + format_number(kMaxInertiaKgM2) + " kg·m²)",
            line);
     }
     if (m[0] + m[1] < m[2] * (1.0 - kInertiaTolerance)) {
@@ -448,15 +518,22 @@ class RobotModelBuilder {
       if (!(std::isfinite(value) && value > 0.0)) {
         fail(what + name + " " + format_number(value) + " m is not positive (expected > 0)", line);
       }
+      if (value < kMinShapeM || value > kMaxShapeM) {
+        fail(what + name + " " + format_number(value) + " m is out of range (expected " +
+                 format_number(kMinShapeM) + " to " + format_number(kMaxShapeM) + " m)",
+             line);
+      }
       return value;
     };
     switch (src->type) {
       case urdf::Geometry::BOX: {
         const auto& box = static_cast<const urdf::Box&>(*src);
         g.kind = Geometry::Kind::kBox;
-        g.box_size_m =
-            Eigen::Vector3d(positive(box.dim.x, "box size x"), positive(box.dim.y, "box size y"),
-                            positive(box.dim.z, "box size z"));
+        // One statement each, so that x is reported before y and z.
+        const double x = positive(box.dim.x, "box size x");
+        const double y = positive(box.dim.y, "box size y");
+        const double z = positive(box.dim.z, "box size z");
+        g.box_size_m = Eigen::Vector3d(x, y, z);
         break;
       }
       case urdf::Geometry::CYLINDER: {
@@ -478,6 +555,13 @@ class RobotModelBuilder {
         g.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
         if (!g.mesh_scale.allFinite() || (g.mesh_scale.array() == 0.0).any()) {
           fail(what + "mesh scale has a zero or non-finite factor (expected non-zero numbers)",
+               line);
+        }
+        // The vertices are floats: a scale beyond float's range would make them infinite.
+        if ((g.mesh_scale.array().abs() > 1e6).any() || (g.mesh_scale.array().abs() < 1e-6).any()) {
+          fail(what + "mesh scale " + format_number(g.mesh_scale.x()) + " " +
+                   format_number(g.mesh_scale.y()) + " " + format_number(g.mesh_scale.z()) +
+                   " is out of range (expected factors of magnitude 1e-06 to 1e+06)",
                line);
         }
         if (mesh.filename.starts_with("package://")) {
@@ -511,9 +595,22 @@ class RobotModelBuilder {
         fail(what + "mesh '" + path + "': " + e.message(), line);
       }
     }
-    model_.meshes_.push_back(scale == Eigen::Vector3d::Ones()
-                                 ? cached->second
-                                 : scale_triangle_mesh(cached->second, scale));
+    TriangleMesh mesh = scale == Eigen::Vector3d::Ones()
+                            ? cached->second
+                            : scale_triangle_mesh(cached->second, scale);
+    // As for shapes: a mesh larger than kMaxShapeM (after its scale) is refused.
+    const Eigen::AlignedBox3d bounds = mesh.bounds_m();
+    const double extent_m = bounds.isEmpty() ? 0.0 : bounds.sizes().maxCoeff();
+    const double reach_m = bounds.isEmpty() ? 0.0
+                                            : std::max(bounds.min().cwiseAbs().maxCoeff(),
+                                                       bounds.max().cwiseAbs().maxCoeff());
+    if (!std::isfinite(reach_m) || extent_m > kMaxShapeM || reach_m > kMaxOffsetM) {
+      fail(what + "mesh '" + path + "' spans " + format_number(extent_m) + " m, " +
+               format_number(reach_m) + " m from its origin, with its scale (expected at most " +
+               format_number(kMaxShapeM) + " m, within " + format_number(kMaxOffsetM) + " m)",
+           line);
+    }
+    model_.meshes_.push_back(std::move(mesh));
     const int index = static_cast<int>(model_.meshes_.size()) - 1;
     mesh_index_.emplace(key, index);
     return index;
@@ -528,6 +625,8 @@ class RobotModelBuilder {
       out.source_line = line_of(v_xml, link->source_line);
       const std::string what = "link '" + link->name + "' <visual>: ";
       out.geometry = build_geometry(v.geometry, what, line_of(shape_xml(v_xml), out.source_line));
+      check_origin(v.origin, what, "the link's frame",
+                   line_of(v_xml ? v_xml->FirstChildElement("origin") : nullptr, out.source_line));
       out.X_LG = to_isometry(v.origin);
       out.material_name = v.material_name;
       out.rgba = visual_rgba(v_xml, what);
@@ -573,6 +672,8 @@ class RobotModelBuilder {
       out.source_line = line_of(c_xml, link->source_line);
       const std::string what = "link '" + link->name + "' <collision>: ";
       out.geometry = build_geometry(c.geometry, what, line_of(shape_xml(c_xml), out.source_line));
+      check_origin(c.origin, what, "the link's frame",
+                   line_of(c_xml ? c_xml->FirstChildElement("origin") : nullptr, out.source_line));
       out.X_LG = to_isometry(c.origin);
       link->collisions.push_back(std::move(out));
     }
@@ -614,6 +715,8 @@ class RobotModelBuilder {
     }
     joint.parent_link = model_.find_link(src.parent_link_name);
     joint.child_link = model_.find_link(src.child_link_name);
+    check_origin(src.parent_to_joint_origin_transform, what, "the parent link's frame",
+                 line_of(xml->FirstChildElement("origin"), joint.source_line));
     joint.X_PJ = to_isometry(src.parent_to_joint_origin_transform);
 
     // Axis: unit length; a movable joint needs a direction.
@@ -654,6 +757,11 @@ class RobotModelBuilder {
             what + "velocity limit " + format_number(lim.velocity) + " is negative (expected >= 0)",
             limit_line);
       }
+      if (lim.effort > kMaxEffort) {
+        fail(what + "effort limit " + format_number(lim.effort) +
+                 " is out of range (expected 0 to " + format_number(kMaxEffort) + ", N·m or N)",
+             limit_line);
+      }
       joint.effort_limit = lim.effort;
       joint.velocity_limit = lim.velocity;
     }
@@ -690,9 +798,20 @@ class RobotModelBuilder {
       if (joint.parent_link < 0 || joint.child_link < 0) {
         fail("joint '" + joint.name + "': parent or child link not found", joint.source_line);
       }
+      // urdfdom keeps the last parent of a link given two (a joint closing a loop is one), and
+      // the walk below would then go round the loop for ever: a link has one parent joint.
+      Link& child = links[static_cast<std::size_t>(joint.child_link)];
+      if (child.parent_joint >= 0) {
+        const Joint& first = joints[static_cast<std::size_t>(child.parent_joint)];
+        fail("joint '" + joint.name + "': link '" + child.name + "' already has parent joint '" +
+                 first.name + "' (line " + std::to_string(first.source_line) +
+                 "); the links must form a tree, so each link is the child of one joint (a loop "
+                 "of joints cannot be simulated)",
+             joint.source_line);
+      }
       links[static_cast<std::size_t>(joint.parent_link)].child_joints.push_back(
           static_cast<int>(j));
-      links[static_cast<std::size_t>(joint.child_link)].parent_joint = static_cast<int>(j);
+      child.parent_joint = static_cast<int>(j);
     }
     model_.root_link_ = model_.find_link(urdf_->getRoot() ? urdf_->getRoot()->name : "");
     if (model_.root_link_ < 0) fail("no root link found (expected a tree of links)", 0);
@@ -952,6 +1071,12 @@ class RobotModelBuilder {
       fail(what + "link '" + link + "' not found (expected the name of a <link>)", line);
     }
     sensor.X_LS = pose_attributes(e);
+    if (sensor.X_LS.translation().cwiseAbs().maxCoeff() > kMaxOffsetM) {
+      fail(what + "xyz is more than " + format_number(kMaxOffsetM) +
+               " m from the link's frame (expected each coordinate within ±" +
+               format_number(kMaxOffsetM) + " m)",
+           line);
+    }
 
     if (type == SensorMount::Type::kCamera) {
       required(e, "width");
@@ -960,9 +1085,20 @@ class RobotModelBuilder {
       required(e, "fps");
       sensor.width_px = int_attribute(e, "width", 0);
       sensor.height_px = int_attribute(e, "height", 0);
+      const std::string size =
+          "image size " + std::to_string(sensor.width_px) + "x" + std::to_string(sensor.height_px);
       if (sensor.width_px <= 0 || sensor.height_px <= 0) {
-        fail(what + "image size " + std::to_string(sensor.width_px) + "x" +
-                 std::to_string(sensor.height_px) + " is not positive (expected width, height > 0)",
+        fail(what + size + " is not positive (expected width, height > 0)", line);
+      }
+      if (sensor.width_px > kMaxCameraSidePx || sensor.height_px > kMaxCameraSidePx) {
+        fail(what + size + " is too large (expected width, height at most " +
+                 std::to_string(kMaxCameraSidePx) + ")",
+             line);
+      }
+      if (sensor.width_px % 2 != 0) {
+        fail(what + size +
+                 ": the width is odd (expected an even width: the camera sends YUYV "
+                 "pixel pairs)",
              line);
       }
       const double hfov_deg = double_attribute(e, "hfov_deg", 0.0);
@@ -977,6 +1113,22 @@ class RobotModelBuilder {
         fail(
             what + "fps " + format_number(sensor.frame_rate_hz) + " is not positive (expected > 0)",
             line);
+      }
+      // The frame clock's period (rounded to the picosecond as ClockDomain rounds it) must hold
+      // the sensor's whole frame of lines.
+      const Tick lines_ticks = camera_frame_lines_ticks(sensor.width_px, sensor.height_px);
+      const double max_fps =
+          static_cast<double>(kTicksPerSecond) / static_cast<double>(lines_ticks);
+      if (sensor.frame_rate_hz < kMinCameraFps ||
+          std::llround(static_cast<double>(kTicksPerSecond) / sensor.frame_rate_hz) < lines_ticks) {
+        char range[96];
+        std::snprintf(range, sizeof range, "%g to %.4f", kMinCameraFps,
+                      std::floor(max_fps * 1e4) / 1e4);
+        fail(what + "fps " + format_number(sensor.frame_rate_hz) + " is out of range for " + size +
+                 " (expected " + range + ": the OV7670 timing needs " +
+                 format_number(lines_ticks * 1e-9) +
+                 " ms to read out one frame of that size at its 24 MHz pixel clock)",
+             line);
       }
     }
     model_.sensors_.push_back(std::move(sensor));

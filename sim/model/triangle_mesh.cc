@@ -6,6 +6,8 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 #include <utility>
@@ -109,6 +111,13 @@ TriangleMesh load_triangle_mesh(const std::string& path, const Eigen::Vector3d& 
     any_color = any_color || has_vertex_colors || has_material_color;
     for (unsigned int v = 0; v < sub->mNumVertices; ++v) {
       const aiVector3D& p = sub->mVertices[v];
+      // assimp reads "nan" and "1e999" as numbers; neither can be drawn or collided with.
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        char text[96];
+        std::snprintf(text, sizeof text, "(%g, %g, %g)", p.x, p.y, p.z);
+        throw mesh_error(path, std::string("mesh has a vertex that is not finite ") + text +
+                                   " (expected finite coordinates)");
+      }
       mesh.vertices_m.emplace_back(p.x, p.y, p.z);
       if (sub->HasNormals()) {
         const aiVector3D& n = sub->mNormals[v];

@@ -31,7 +31,8 @@ struct TriangleMesh {
 /// Reads every triangle of the mesh file at `path` (all sub-meshes, node transforms applied),
 /// multiplying vertex positions by `scale` (a negative product flips the winding, so the
 /// triangles still face outwards). Throws SimError naming the file when it is missing, when assimp
-/// cannot read it (with assimp's reason) or when it holds no triangles.
+/// cannot read it (with assimp's reason), when a vertex is not finite or when it holds no
+/// triangles.
 TriangleMesh load_triangle_mesh(const std::string& path,
                                 const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "sim/core/error.h"
@@ -101,6 +104,35 @@ TEST(TriangleMeshTest, UnusableFilesAreNamed) {
   expect_mesh_error(dir.write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "cannot read mesh: ");
   // Only a polyline: readable, yet no triangle to collide with or draw.
   expect_mesh_error(dir.write("line.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n"), "no triangles");
+}
+
+/// A binary STL of one triangle (a, b, c), normal +z.
+std::string binary_stl(const std::array<std::array<float, 3>, 3>& corners) {
+  std::string stl(80, '\0');
+  const auto put = [&stl](const auto& value) {
+    stl.append(reinterpret_cast<const char*>(&value), sizeof value);
+  };
+  put(std::uint32_t{1});
+  put(std::array<float, 3>{0.0f, 0.0f, 1.0f});
+  for (const auto& corner : corners)
+    put(corner);
+  put(std::uint16_t{0});
+  return stl;
+}
+
+// A fuzzed mesh with a NaN or infinite coordinate: refused at load, before the renderer or ODE
+// (whose collision with such a mesh aborts the process) sees it.
+TEST(TriangleMeshTest, NonFiniteVerticesAreRefused) {
+  const TempDir dir;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  expect_mesh_error(dir.write("nan.stl", binary_stl({{{nan, 0, 0}, {1, 0, 0}, {0, 1, 0}}})),
+                    "mesh has a vertex that is not finite (nan, 0, 0)");
+  expect_mesh_error(dir.write("inf.stl", binary_stl({{{0, 0, 0}, {1, 0, 0}, {0, inf, 0}}})),
+                    "mesh has a vertex that is not finite (0, inf, 0)");
+  EXPECT_EQ(load_triangle_mesh(dir.write("ok.stl", binary_stl({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}})))
+                .triangle_count(),
+            1u);
 }
 
 TEST(TriangleMeshTest, ObjMaterialColourBecomesVertexColour) {

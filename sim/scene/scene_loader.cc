@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 
@@ -104,10 +103,19 @@ const Keys kWalkKeys = {
     "command_scale"};
 const Keys kWalkCommandKeys = {"t_s", "vx_m_s", "vy_m_s", "wz_deg_s", "walk", "kick"};
 const Keys kBaseMotionKeys = {"enabled", "velocity_m_s", "start_s", "stop_s"};
+/// Smallest dimension of an object (m) and mass of a ball (kg): ODE's mass of a smaller ball
+/// underflows to zero, which aborts the process (dBodySetMass), and a contact with a degenerate
+/// shape has no usable normal.
+constexpr double kMinObjectSizeM = 0.001;
+constexpr double kMinBallMassKg = 0.001;
 /// Fastest trolley: robot.base_motion.velocity_m_s is at most this (a brisk walk is 2 m/s).
 constexpr double kMaxBaseSpeedMPerS = 5.0;
 const Keys kPoseKeys = {"xy_m", "yaw_deg", "roll_deg", "pitch_deg", "z_m", "ground_clearance_m"};
 const Keys kPdKeys = {"kp_Nm_per_rad", "kd_Nm_s_per_rad", "max_torque_Nm"};
+/// Upper bounds of robot.pd (see read_robot).
+constexpr double kMaxPdKpNmPerRad = 1000.0;
+constexpr double kMaxPdKdNmSPerRad = 100.0;
+constexpr double kMaxPdTorqueNm = 100.0;
 const Keys kPhysicsKeys = {"step_ms",
                            "solver",
                            "iterations",
@@ -218,9 +226,6 @@ Range closed(double lo, double hi) {
 Range left_open(double lo, double hi) {
   return Range{lo, hi, true, false};
 }
-Range at_least(double lo) {
-  return Range{lo, kInf, false, true};
-}
 Range open_interval(double lo, double hi) {
   return Range{lo, hi, true, true};
 }
@@ -228,8 +233,9 @@ Range open_interval(double lo, double hi) {
 /// A mapping of the scene being read. `map` is null when the section is absent or empty.
 struct Section {
   const YamlNode* map = nullptr;
-  std::string path;  ///< "" at the top level
-  Origin origin;     ///< the section's key: where a missing key is reported
+  std::string path;   ///< "" at the top level
+  Origin origin;      ///< where a key missing from the section is reported (see section())
+  Origin key_origin;  ///< the section's own key: where a problem with the whole section is
   bool present = false;
 
   [[nodiscard]] const YamlEntry* entry(std::string_view key) const {
@@ -253,6 +259,11 @@ struct Section {
 class Reader {
  public:
   Reader(const ErrorSite& site, fs::path base_dir) : site_(site), base_dir_(std::move(base_dir)) {}
+
+  /// A seed given on its own (`--seed N`), `path` naming it in errors.
+  std::uint64_t seed(const YamlNode& node, const std::string& path) const {
+    return unsigned64(node, path);
+  }
 
   Scene read(const YamlNode& root) {
     Scene scene;
@@ -538,10 +549,21 @@ class Reader {
     Section out;
     out.path = parent.key_path(key);
     out.origin = parent.origin;
+    out.key_origin = parent.origin;
     const YamlEntry* entry = parent.entry(key);
     if (entry == nullptr) return out;
     out.present = true;
-    out.origin = entry->key_origin;
+    out.key_origin = entry->key_origin;
+    // Where a key missing from the section is blamed: its key in the file; an override's
+    // mapping that replaced the file's; the parent when an override only created the section
+    // (`--set robot.actuation=pd` does not remove a robot.model the file never had).
+    if (entry->key_origin.from_override()) {
+      out.origin = parent.origin;
+    } else if (entry->value.kind == Kind::kMap && entry->value.origin.from_override()) {
+      out.origin = entry->value.origin;
+    } else {
+      out.origin = entry->key_origin;
+    }
     if (entry->value.kind == Kind::kNull) return out;
     if (entry->value.kind != Kind::kMap) {
       fail(entry->value.origin, out.path + ": expected a mapping (with keys " + join(allowed) +
@@ -612,10 +634,13 @@ class Reader {
     }
     opt_degrees(robot, "initial_joint_noise_deg", closed(0, 10), config.initial_joint_noise_rad);
 
+    // Bounded far above any servo of a 60 cm robot (1.5 N·m). Gains of 1e300 overflow within
+    // one ODE step, which aborts the process; at these bounds a run that cannot hold still ends
+    // with the divergence check's error instead (measured; docs/scenes.md).
     const Section pd = section(robot, "pd", kPdKeys);
-    opt_number(pd, "kp_Nm_per_rad", at_least(0), config.pd.kp_Nm_per_rad);
-    opt_number(pd, "kd_Nm_s_per_rad", at_least(0), config.pd.kd_Nm_s_per_rad);
-    opt_number(pd, "max_torque_Nm", at_least(0), config.pd.max_torque_Nm);
+    opt_number(pd, "kp_Nm_per_rad", closed(0, kMaxPdKpNmPerRad), config.pd.kp_Nm_per_rad);
+    opt_number(pd, "kd_Nm_s_per_rad", closed(0, kMaxPdKdNmSPerRad), config.pd.kd_Nm_s_per_rad);
+    opt_number(pd, "max_torque_Nm", closed(0, kMaxPdTorqueNm), config.pd.max_torque_Nm);
 
     using Actuation = RobotConfig::Actuation;
     using Controller = RobotConfig::Controller;
@@ -908,7 +933,7 @@ class Reader {
     try {
       require_fit(make_resource_report(fpga_stage_resources(f), f.device));
     } catch (const SimError& e) {
-      fail(fpga.origin, "fpga: " + e.message());
+      fail(fpga.key_origin, "fpga: " + e.message());
     }
   }
 
@@ -1437,8 +1462,8 @@ class Reader {
     opt_rgba(s, "rgba", object.rgba);
     switch (object.kind) {
       case ObjectConfig::Kind::kBall: {
-        opt_number(s, "radius_m", left_open(0, 1), object.radius_m);
-        opt_number(s, "mass_kg", left_open(0, 100), object.mass_kg);
+        opt_number(s, "radius_m", closed(kMinObjectSizeM, 1), object.radius_m);
+        opt_number(s, "mass_kg", closed(kMinBallMassKg, 100), object.mass_kg);
         opt_number(s, "rolling_resistance", closed(0, 1), object.rolling_resistance);
         opt_vector3(s, "velocity_m_s", closed(-1e6, 1e6), object.velocity_m_s);
         const double speed = object.velocity_m_s.norm();
@@ -1458,14 +1483,14 @@ class Reader {
         break;
       }
       case ObjectConfig::Kind::kGoal:
-        opt_number(s, "width_m", left_open(0, 20), object.width_m);
-        opt_number(s, "height_m", left_open(0, 10), object.height_m);
-        opt_number(s, "depth_m", left_open(0, 10), object.depth_m);
-        opt_number(s, "post_radius_m", left_open(0, 1), object.post_radius_m);
+        opt_number(s, "width_m", closed(kMinObjectSizeM, 20), object.width_m);
+        opt_number(s, "height_m", closed(kMinObjectSizeM, 10), object.height_m);
+        opt_number(s, "depth_m", closed(kMinObjectSizeM, 10), object.depth_m);
+        opt_number(s, "post_radius_m", closed(kMinObjectSizeM, 1), object.post_radius_m);
         break;
       case ObjectConfig::Kind::kPole: {
-        opt_number(s, "radius_m", left_open(0, 5), object.radius_m);
-        opt_number(s, "height_m", left_open(0, 100), object.height_m);
+        opt_number(s, "radius_m", closed(kMinObjectSizeM, 5), object.radius_m);
+        opt_number(s, "height_m", closed(kMinObjectSizeM, 100), object.height_m);
         const YamlNode& bands = *s.get("bands_rgba");
         const std::string bands_path = path + ".bands_rgba";
         const std::string expected =
@@ -1484,11 +1509,11 @@ class Reader {
         break;
       }
       case ObjectConfig::Kind::kBox:
-        opt_vector3(s, "size_m", left_open(0, 100), object.size_m);
+        opt_vector3(s, "size_m", closed(kMinObjectSizeM, 100), object.size_m);
         break;
       case ObjectConfig::Kind::kCylinder:
-        opt_number(s, "radius_m", left_open(0, 50), object.radius_m);
-        opt_number(s, "height_m", left_open(0, 100), object.height_m);
+        opt_number(s, "radius_m", closed(kMinObjectSizeM, 50), object.radius_m);
+        opt_number(s, "height_m", closed(kMinObjectSizeM, 100), object.height_m);
         break;
     }
     read_appearance(s, object);
@@ -1539,6 +1564,12 @@ Scene parse_scene(const std::string& yaml_text, const std::string& source_name,
   return scene;
 }
 
+std::uint64_t parse_seed(const std::string& text) {
+  // The text is a YAML value, as an override's is, read by the scene's own seed check.
+  const YamlNode node = scene_detail::parse_yaml_tree(text, "--seed");
+  return Reader(ErrorSite("--seed", {}), fs::path()).seed(node, "--seed");
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   const ErrorContext context = scene_detail::file_context(path);
   std::error_code error;
@@ -1548,14 +1579,33 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (fs::is_directory(path, error)) {
     throw SimError("cannot open the scene file: it is a directory", context);
   }
+  // A device or a FIFO would be read forever (/dev/zero) or block the open (a FIFO without a
+  // writer): only regular files, as for URDF files.
+  if (!fs::is_regular_file(path, error)) {
+    throw SimError(
+        "cannot read the scene file: not a regular file (expected a YAML file, not a device, "
+        "FIFO or socket)",
+        context);
+  }
+  const auto too_large = [&] {
+    return SimError("the scene file is larger than " + std::to_string(kMaxSceneFileBytes >> 20) +
+                        " MiB (expected at most " + std::to_string(kMaxSceneFileBytes) +
+                        " bytes, the limit of a scene file)",
+                    context);
+  };
+  if (fs::file_size(path, error) > kMaxSceneFileBytes && !error) throw too_large();
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw SimError(std::string("cannot open the scene file: ") + std::strerror(errno), context);
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read in blocks, stopping past the limit in case the file grew since its size was taken.
+  std::string text;
+  std::array<char, 1 << 16> block{};
+  while (in.read(block.data(), block.size()) || in.gcount() > 0) {
+    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxSceneFileBytes) throw too_large();
+  }
   if (in.bad()) throw SimError("cannot read the scene file", context);
-  return parse_scene(text.str(), path, fs::absolute(fs::path(path)).parent_path().string(),
-                     overrides);
+  return parse_scene(text, path, fs::absolute(fs::path(path)).parent_path().string(), overrides);
 }
 
 }  // namespace bunnysim

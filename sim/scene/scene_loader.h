@@ -5,6 +5,8 @@
 // checked when the model is loaded (RobotConfig keeps the lines needed to report them).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,8 +14,12 @@
 
 namespace bunnysim {
 
+/// The largest scene file load_scene reads (docs/scenes.md, "Limits"); scenes are a few KiB.
+inline constexpr std::size_t kMaxSceneFileBytes = std::size_t{16} << 20;
+
 /// Loads a scene file and applies overrides ("key.path=value", in order). Throws SimError naming
-/// the file, line and column and the key on any problem.
+/// the file, line and column and the key on any problem, and for a file that is not a regular
+/// file or is larger than kMaxSceneFileBytes.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Parses scene text. `source_name` names it in errors and gives Scene::source_path and
@@ -22,6 +28,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 /// resolved against the current directory.
 Scene parse_scene(const std::string& yaml_text, const std::string& source_name,
                   const std::string& base_dir, const std::vector<std::string>& overrides = {});
+
+/// Reads a seed given as text (`--seed N`) exactly as the override `seed=N` is read: as a YAML
+/// value that must be an integer in [0, 2^64 - 1]. Throws SimError whose message() starts with
+/// "--seed: " and says what was wrong.
+std::uint64_t parse_seed(const std::string& text);
 
 /// The fully resolved scene (every value, defaults included) as YAML that load_scene reads back
 /// to an equal Scene. Not written: source_path, name and overrides (named in a header comment),

@@ -5,6 +5,7 @@
 #include "sim/scene/scene_loader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,9 +13,11 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/core/error.h"
@@ -604,7 +607,7 @@ TEST(SceneOverrides, BadValueNamesTheOverride) {
   EXPECT_EQ(e.context().file, "--set");
   EXPECT_EQ(e.context().line, 0);
   EXPECT_EQ(e.message(),
-            "world.objects.ball.mass_kg: -1 is out of range (0, 100] "
+            "world.objects.ball.mass_kg: -1 is out of range [0.001, 100] "
             "(from --set world.objects.ball.mass_kg=-1)");
 }
 
@@ -743,7 +746,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"bad_out_of_range.yaml", 6, {"physics.step_ms: 0 is out of range (0, 10]"}},
         BadScene{"bad_negative_mass.yaml",
                  9,
-                 {"world.objects.ball.mass_kg: -0.05 is out of range (0, 100]"}},
+                 {"world.objects.ball.mass_kg: -0.05 is out of range [0.001, 100]"}},
         BadScene{"bad_unknown_object_type.yaml",
                  6,
                  {"world.objects.ball.type: unknown object type 'sphere'",
@@ -824,6 +827,209 @@ TEST(SceneErrors, EveryBadFileIsTested) {
     if (name.rfind("bad_", 0) == 0) ++count;
   }
   EXPECT_EQ(count, 28);
+}
+
+// --- Input a fuzzer found to crash or hang the loader -----------------------------------------
+
+/// `e` is at `line`:`column` of inline.yaml and its message holds `phrase`.
+void expect_at(const SimError& e, int line, int column, const std::string& phrase) {
+  EXPECT_EQ(e.context().file, "inline.yaml") << e.what();
+  EXPECT_EQ(e.context().line, line) << e.what();
+  EXPECT_EQ(e.context().column, column) << e.what();
+  EXPECT_NE(e.message().find(phrase), std::string::npos) << e.what();
+}
+
+// An alias inside its own anchor stands for an infinitely deep value: expanding it overflowed
+// the stack.
+TEST(SceneYamlLimits, AnAliasInsideItsOwnAnchorIsRefused) {
+  expect_at(error_of([] { parse("a: &a [*a]\nrobot: { model: m.urdf }\n"); }), 1, 8,
+            "the alias '*a' is inside the value it refers to ('&a' at line 1, column 4)");
+  expect_at(error_of([] { parse("robot: &r\n  model: m.urdf\n  pose: *r\n"); }), 3, 9,
+            "the alias '*r' is inside the value it refers to ('&r' at line 1, column 8)");
+  // Aliases to values given before them are fine.
+  const Scene scene = parse(
+      "robot:\n  model: m.urdf\n  pose: { xy_m: &xy [1, 2] }\n"
+      "world: { objects: [ { name: b, type: box, position_m: [1, 2, 0.5],\n"
+      "  size_m: &edge [1, 1, 1] }, { name: c, type: box, size_m: *edge } ] }\n");
+  EXPECT_EQ(scene.objects.size(), 2U);
+  EXPECT_EQ(scene.objects[1].size_m, Eigen::Vector3d(1, 1, 1));
+}
+
+// Nine levels of ten aliases ("billion laughs") stand for 10^9 values: expanding them ran out of
+// memory. The aliases, the depth and the size are limited, each with its own message.
+TEST(SceneYamlLimits, AliasBombsDeepNestingAndHugeDocumentsAreRefused) {
+  std::string bomb = "l0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    std::string aliases;
+    for (int i = 0; i < 10; ++i)
+      aliases += (i > 0 ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "l" + std::to_string(level) + ": &a" + std::to_string(level) + " [" + aliases + "]\n";
+  }
+  bomb += "robot: { model: m.urdf }\n";
+  const SimError e = error_of([&] { parse(bomb); });
+  // Lines 2 to 4 copy 110, 1'110 and 11'110 values; line 5 copies 11'111 with each alias.
+  EXPECT_EQ(e.context().line, 5) << e.what();
+  EXPECT_NE(e.message().find("brings the values copied by aliases to more than 100000 (expected "
+                             "at most 100000, the limit of a scene file"),
+            std::string::npos)
+      << e.what();
+
+  const std::string deep = "robot: { model: m.urdf }\nx: " + std::string(200'000, '[') +
+                           std::string(200'000, ']') + "\n";
+  expect_at(error_of([&] { parse(deep); }), 2, 67,
+            "values nested more than 64 levels deep (expected at most 64");
+  // 64 levels (the top-level mapping and 63 sequences) are within the limit: the error is then
+  // the unknown key.
+  const std::string deepest =
+      "robot: { model: m.urdf }\nx: " + std::string(63, '[') + std::string(63, ']') + "\n";
+  EXPECT_NE(error_of([&] { parse(deepest); }).message().find("unknown top-level key 'x'"),
+            std::string::npos);
+
+  std::string huge = "robot: { model: m.urdf }\nx: [0";
+  for (int i = 0; i < 1'000'000; ++i)
+    huge += ",0";
+  huge += "]\n";
+  EXPECT_NE(error_of([&] { parse(huge); })
+                .message()
+                .find("the document holds more than 1000000 values, aliases expanded"),
+            std::string::npos);
+
+  // An override's value is held to the same limits.
+  const SimError o =
+      error_of([] { parse("robot: { model: m.urdf }\n", {"world.objects=&o [*o]"}); });
+  EXPECT_EQ(o.context().file, "--set");
+  EXPECT_NE(o.message().find("malformed override 'world.objects=&o [*o]': the alias '*o' is "
+                             "inside the value it refers to"),
+            std::string::npos)
+      << o.what();
+}
+
+// `!!str 5` is a string, as "5" is: refused where a number or a boolean is expected.
+TEST(SceneYamlLimits, StrTaggedScalarsAreStrings) {
+  expect_at(error_of([] { parse("duration_s: !!str 5\nrobot: { model: m.urdf }\n"); }), 1, 13,
+            "duration_s: expected a number, got the string \"5\" (tagged !!str)");
+  expect_at(error_of([] { parse("seed: !!str 5\nrobot: { model: m.urdf }\n"); }), 1, 7,
+            "seed: expected an integer, got the string \"5\" (tagged !!str)");
+  expect_at(
+      error_of([] { parse("robot: { model: m.urdf }\nrecord: { trajectories: !!str true }\n"); }),
+      2, 25, "record.trajectories: expected true or false, got the string \"true\"");
+  EXPECT_NE(error_of([] { parse("robot: { model: m.urdf }\n", {"duration_s=!!str 5"}); })
+                .message()
+                .find("duration_s: expected a number, got the string \"5\" (tagged !!str) (from "
+                      "--set duration_s=!!str 5)"),
+            std::string::npos);
+  // Where a string is expected it is one.
+  EXPECT_EQ(parse("robot: { model: !!str m.urdf }\n").robot.model_path,
+            stored_model_path("/scenes-base/m.urdf"));
+}
+
+// A robot.model missing from the file was blamed on --set when an override (--duration is one)
+// created the section or filled an empty file.
+TEST(SceneYamlLimits, AMissingModelIsBlamedOnTheFileUnlessAnOverrideDroppedIt) {
+  for (const auto& [text, override_text] :
+       {std::pair{"", "duration_s=5"}, std::pair{"# nothing\n", "duration_s=5"},
+        std::pair{"seed: 2\n", "robot.actuation=pd"}, std::pair{"", "robot.actuation=pd"}}) {
+    const SimError e = error_of([&] { parse(text, {override_text}); });
+    SCOPED_TRACE(e.what());
+    EXPECT_EQ(e.context().file, "inline.yaml");
+    EXPECT_EQ(e.context().line, 1);
+    EXPECT_NE(e.message().find("missing key 'robot.model'"), std::string::npos);
+    EXPECT_EQ(e.message().find("--set"), std::string::npos);
+  }
+  // An override that replaced the robot section took the model away.
+  const SimError e =
+      error_of([] { parse("robot:\n  model: m.urdf\n", {"robot={actuation: pd}"}); });
+  EXPECT_EQ(e.context().file, "--set");
+  EXPECT_NE(e.message().find("missing key 'robot.model' (the robot's URDF file, relative to the "
+                             "scene file's folder) (from --set robot={actuation: pd})"),
+            std::string::npos)
+      << e.what();
+}
+
+// /dev/zero was read until memory ran out, and a FIFO without a writer blocked `check` for ever.
+TEST(SceneYamlLimits, OnlyRegularFilesUpToTheLimitAreRead) {
+  for (const std::string device : {"/dev/zero", "/dev/null"}) {
+    const SimError e = error_of([&] { load_scene(device); });
+    EXPECT_EQ(e.context().file, device);
+    EXPECT_NE(e.message().find("cannot read the scene file: not a regular file (expected a YAML "
+                               "file, not a device, FIFO or socket)"),
+              std::string::npos)
+        << e.what();
+  }
+  const TempFiles files("special");
+  const std::string fifo = files.dir() + "/fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(error_of([&] { load_scene(fifo); }).message().find("not a regular file"),
+            std::string::npos);
+
+  const std::string big = files.dir() + "/big.yaml";
+  {
+    std::ofstream out(big);
+    out << "robot: { model: m.urdf }\n" << std::string(kMaxSceneFileBytes, '#') << "\n";
+  }
+  const SimError e = error_of([&] { load_scene(big); });
+  EXPECT_EQ(e.context().file, big);
+  EXPECT_NE(e.message().find("the scene file is larger than 16 MiB"), std::string::npos)
+      << e.what();
+}
+
+// Gains of 1e300 overflowed inside one ODE step, which aborts the process; a ball of 1e-300 m
+// gave ODE a zero mass, which aborts it too. Both are out of range now.
+TEST(SceneYamlLimits, ValuesThatOverflowOdeAreOutOfRange) {
+  const std::string model = "robot: { model: m.urdf }\n";
+  for (const auto& [override_text, phrase] : {
+           std::pair{"robot.pd.kp_Nm_per_rad=1e300",
+                     "robot.pd.kp_Nm_per_rad: 1e300 is out of range [0, 1000]"},
+           std::pair{"robot.pd.kd_Nm_s_per_rad=101",
+                     "robot.pd.kd_Nm_s_per_rad: 101 is out of range [0, 100]"},
+           std::pair{"robot.pd.max_torque_Nm=1e300",
+                     "robot.pd.max_torque_Nm: 1e300 is out of range [0, 100]"},
+           std::pair{"world.objects=[{name: b, type: ball, radius_m: 1e-300, mass_kg: 0.1}]",
+                     "world.objects.b.radius_m: 1e-300 is out of range [0.001, 1]"},
+           std::pair{"world.objects=[{name: c, type: box, size_m: [1e-300, 1, 1]}]",
+                     "world.objects.c.size_m.0: 1e-300 is out of range [0.001, 100]"},
+       }) {
+    EXPECT_NE(error_of([&] { parse(model, {override_text}); }).message().find(phrase),
+              std::string::npos)
+        << override_text;
+  }
+  const Scene at_limits =
+      parse(model, {"robot.pd={kp_Nm_per_rad: 1000, kd_Nm_s_per_rad: 100, max_torque_Nm: 100}"});
+  EXPECT_EQ(at_limits.robot.pd.kp_Nm_per_rad, 1000.0);
+}
+
+// `--seed N` is read as `--set seed=N` is; CLI11 used to clamp "-1" and "1e30" to 2^64 - 1.
+TEST(SceneYamlLimits, ParseSeedReadsTheSeedAsTheOverrideDoes) {
+  EXPECT_EQ(parse_seed("0"), 0U);
+  EXPECT_EQ(parse_seed("18446744073709551615"), 18446744073709551615ULL);
+  for (const auto& [text, message] : {
+           std::pair{"-1", "--seed: -1 is out of range [0, 18446744073709551615]"},
+           std::pair{"18446744073709551616",
+                     "--seed: 18446744073709551616 is out of range [0, 18446744073709551615]"},
+           std::pair{"99999999999999999999999",
+                     "--seed: 99999999999999999999999 is out of range [0, 18446744073709551615]"},
+           std::pair{"", "--seed: expected an integer, got nothing (null)"},
+           std::pair{"abc", "--seed: expected an integer, got 'abc'"},
+           std::pair{"1.5", "--seed: expected an integer, got '1.5'"},
+           std::pair{"'7'", "--seed: expected an integer, got the quoted string \"7\""},
+       }) {
+    EXPECT_EQ(error_of([&] { (void)parse_seed(text); }).message(), message) << text;
+  }
+  // The same texts, accepted or not, as overrides.
+  for (const std::string text : {"0", "7", "+7", "1e3", "18446744073709551615", "-1",
+                                 "18446744073709551616", "", "abc", "1.5", "'7'"}) {
+    std::optional<std::uint64_t> from_override;
+    try {
+      from_override = parse("robot: { model: m.urdf }\n", {"seed=" + text}).seed;
+    } catch (const SimError&) {
+    }
+    std::optional<std::uint64_t> from_option;
+    try {
+      from_option = parse_seed(text);
+    } catch (const SimError&) {
+    }
+    EXPECT_EQ(from_option, from_override) << "'" << text << "'";
+  }
 }
 
 // --- Suggestions ----------------------------------------------------------------------------

@@ -7,7 +7,9 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "sim/core/error.h"
 
@@ -40,6 +42,7 @@ std::string describe_node(const YamlNode& node) {
   }
   std::string text = node.text;
   if (text.size() > 40) text = text.substr(0, 37) + "...";
+  if (node.str_tagged) return "the string \"" + text + "\" (tagged !!str)";
   return node.quoted ? "the quoted string \"" + text + "\"" : "'" + text + "'";
 }
 
@@ -77,7 +80,8 @@ Origin origin_of(const YAML::Mark& mark, const Origin& fallback) {
 }
 
 /// Copies a yaml-cpp node into our tree. `override_index` >= 0 marks every node as coming from
-/// that override (their marks are positions in the override's value, not in the file).
+/// that override (their marks are positions in the override's value, not in the file). The
+/// recursion follows aliases, so the document's shape must have passed check_shape().
 YamlNode convert(const YAML::Node& in, const Origin& fallback, const std::string& path,
                  const ErrorSite& site, int override_index) {
   YamlNode out;
@@ -93,7 +97,9 @@ YamlNode convert(const YAML::Node& in, const Origin& fallback, const std::string
     case YAML::NodeType::Scalar:
       out.kind = YamlNode::Kind::kScalar;
       out.text = in.Scalar();
-      out.quoted = in.Tag() == "!";
+      // yaml-cpp tags a quoted scalar "!"; `!!str 5` is a string written as explicitly.
+      out.str_tagged = in.Tag() == "tag:yaml.org,2002:str";
+      out.quoted = in.Tag() == "!" || out.str_tagged;
       break;
     case YAML::NodeType::Sequence: {
       out.kind = YamlNode::Kind::kSequence;
@@ -149,6 +155,167 @@ std::string trim(std::string_view text) {
   if (first == std::string_view::npos) return "";
   const auto last = text.find_last_not_of(" \t");
   return std::string(text.substr(first, last - first + 1));
+}
+
+/// Where and why a document is beyond the limits of yaml_tree.h.
+struct ShapeProblem {
+  YAML::Mark mark;
+  std::string message;
+};
+
+/// Follows the parser's events to measure the tree the document expands to, without expanding
+/// it: every anchored node's size and height are recorded when it ends, and an alias adds its
+/// anchor's. Throws ShapeProblem at the first node or alias beyond a limit.
+class ShapeChecker : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {
+    // yaml-cpp numbers anchors per document.
+    anchors_.clear();
+    frames_.clear();
+    nodes_ = 0;
+    alias_nodes_ = 0;
+  }
+  void OnDocumentEnd() override {}
+  void OnAnchor(const YAML::Mark&, const std::string& name) override { anchor_name_ = name; }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (anchor >= anchors_.size()) return;  // yaml-cpp refuses an unknown anchor itself
+    const Anchor& target = anchors_[anchor];
+    const std::string alias = "the alias '*" + target.name + "'";
+    if (target.open) {
+      fail(mark, alias + " is inside the value it refers to ('&" + target.name + "' at line " +
+                     std::to_string(target.mark.line + 1) + ", column " +
+                     std::to_string(target.mark.column + 1) +
+                     "), so that value would never end (expected an alias to a value given "
+                     "before it, not one containing it)");
+    }
+    if (static_cast<int>(frames_.size()) + target.height > kMaxYamlDepth) {
+      fail(mark, alias + " nests values more than " + std::to_string(kMaxYamlDepth) +
+                     " levels deep (expected at most " + std::to_string(kMaxYamlDepth) +
+                     ", the limit of a scene file)");
+    }
+    alias_nodes_ += target.nodes;
+    if (alias_nodes_ > kMaxYamlAliasNodes) {
+      fail(mark, alias + " brings the values copied by aliases to more than " +
+                     std::to_string(kMaxYamlAliasNodes) + " (expected at most " +
+                     std::to_string(kMaxYamlAliasNodes) +
+                     ", the limit of a scene file; each alias copies the whole value of its "
+                     "anchor)");
+    }
+    add(mark, target.nodes, target.height);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  /// An anchored node: `open` until it ends, then its size (nodes) and height (levels).
+  struct Anchor {
+    std::string name;
+    YAML::Mark mark;
+    bool open = false;
+    std::int64_t nodes = 0;
+    int height = 0;
+  };
+  /// An open sequence or mapping: its size and height so far, itself included.
+  struct Frame {
+    YAML::anchor_t anchor = 0;
+    std::int64_t nodes = 1;
+    int height = 1;
+  };
+
+  [[noreturn]] static void fail(const YAML::Mark& mark, std::string message) {
+    throw ShapeProblem{mark, std::move(message)};
+  }
+
+  void define(const YAML::Mark& mark, YAML::anchor_t anchor, bool open) {
+    if (anchor == 0) return;
+    if (anchors_.size() <= anchor) anchors_.resize(anchor + 1);
+    anchors_[anchor] = Anchor{std::exchange(anchor_name_, ""), mark, open, 1, 0};
+  }
+
+  /// A value of `nodes` nodes and `height` levels (0 for a scalar) joins the innermost open node.
+  void add(const YAML::Mark& mark, std::int64_t nodes, int height) {
+    nodes_ += nodes;
+    if (nodes_ > kMaxYamlNodes) {
+      fail(mark, "the document holds more than " + std::to_string(kMaxYamlNodes) +
+                     " values, aliases expanded (expected at most " +
+                     std::to_string(kMaxYamlNodes) + ", the limit of a scene file)");
+    }
+    if (frames_.empty()) return;
+    frames_.back().nodes += nodes;
+    frames_.back().height = std::max(frames_.back().height, height + 1);
+  }
+
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    define(mark, anchor, false);
+    add(mark, 1, 0);
+  }
+
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (static_cast<int>(frames_.size()) + 1 > kMaxYamlDepth) {
+      fail(mark, "values nested more than " + std::to_string(kMaxYamlDepth) +
+                     " levels deep (expected at most " + std::to_string(kMaxYamlDepth) +
+                     ", the limit of a scene file)");
+    }
+    nodes_ += 1;
+    if (nodes_ > kMaxYamlNodes) {
+      fail(mark, "the document holds more than " + std::to_string(kMaxYamlNodes) +
+                     " values, aliases expanded (expected at most " +
+                     std::to_string(kMaxYamlNodes) + ", the limit of a scene file)");
+    }
+    define(mark, anchor, true);
+    frames_.push_back(Frame{anchor});
+  }
+
+  void close() {
+    if (frames_.empty()) return;
+    const Frame frame = frames_.back();
+    frames_.pop_back();
+    if (frame.anchor != 0) {
+      Anchor& anchor = anchors_[frame.anchor];
+      anchor.open = false;
+      anchor.nodes = frame.nodes;
+      anchor.height = frame.height;
+    }
+    if (!frames_.empty()) {
+      frames_.back().nodes += frame.nodes;
+      frames_.back().height = std::max(frames_.back().height, frame.height + 1);
+    }
+  }
+
+  std::vector<Anchor> anchors_;  ///< by yaml-cpp's anchor number (1, 2, ...)
+  std::vector<Frame> frames_;
+  std::string anchor_name_;  ///< of the anchor about to be defined (OnAnchor comes first)
+  std::int64_t nodes_ = 0;
+  std::int64_t alias_nodes_ = 0;
+};
+
+/// The first way in which `text` is beyond the limits of yaml_tree.h; nullopt when it is within
+/// them or is not valid YAML (yaml-cpp's own parse reports that).
+std::optional<ShapeProblem> check_shape(const std::string& text) {
+  std::istringstream in(text);
+  ShapeChecker checker;
+  try {
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(checker)) {
+    }
+  } catch (const ShapeProblem& problem) {
+    return problem;
+  } catch (const YAML::Exception&) {
+  }
+  return std::nullopt;
 }
 
 /// Follows the parser's events to know the key path being read, so that a syntax error can
@@ -247,6 +414,11 @@ std::string key_path_of_syntax_error(const std::string& text) {
 }  // namespace
 
 YamlNode parse_yaml_tree(const std::string& text, const std::string& source_name) {
+  // The shape first: yaml-cpp builds a document of aliases cheaply, but convert() expands it.
+  if (const std::optional<ShapeProblem> problem = check_shape(text)) {
+    throw SimError(problem->message,
+                   file_context(source_name, problem->mark.line + 1, problem->mark.column + 1));
+  }
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);
@@ -298,9 +470,13 @@ void apply_override(YamlNode& root, const ErrorSite& site, int override_index) {
   }
 
   // The value is YAML, so that numbers, sequences and mappings can be given.
+  const std::string value_text = text.substr(equals + 1);
+  if (const std::optional<ShapeProblem> problem = check_shape(value_text)) {
+    malformed(problem->message);
+  }
   YAML::Node parsed;
   try {
-    parsed = YAML::Load(text.substr(equals + 1));
+    parsed = YAML::Load(value_text);
   } catch (const YAML::Exception& e) {
     malformed("the value is not valid YAML (" + e.msg + ")");
   }
@@ -312,8 +488,10 @@ void apply_override(YamlNode& root, const ErrorSite& site, int override_index) {
   std::string walked;
   for (const std::string& segment : segments) {
     if (node->kind == YamlNode::Kind::kNull) {
+      // An empty value of the file (an empty file's root) keeps its place there: a key missing
+      // from it is missing from the file, not from this override.
       node->kind = YamlNode::Kind::kMap;
-      node->origin = created;
+      if (node->origin.line == 0) node->origin = created;
     }
     YamlNode* next = nullptr;
     const std::string here = walked.empty() ? "the top level" : "'" + walked + "'";

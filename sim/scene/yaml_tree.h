@@ -1,9 +1,11 @@
 // The scene loader's own YAML tree (internal to sim/scene): yaml-cpp's document copied into plain
 // nodes that remember where each value came from (a line and column of the scene file, or one of
 // the --set overrides), so that every error can name its origin. Building the tree also catches
-// what yaml-cpp lets through: duplicate keys, keys that are not scalars, several documents.
+// what yaml-cpp lets through: duplicate keys, keys that are not scalars, several documents, and
+// aliases that would expand without bound.
 #pragma once
 
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -39,13 +41,14 @@ struct Origin {
 
 struct YamlEntry;
 
-/// One node: null, scalar (text as written, `quoted` when it was quoted), sequence or mapping
-/// (entries in file order, keys unique).
+/// One node: null, scalar (text as written, `quoted` when it was quoted or tagged `!!str`: a
+/// string, never a number or a boolean), sequence or mapping (entries in file order, keys unique).
 struct YamlNode {
   enum class Kind { kNull, kScalar, kSequence, kMap };
   Kind kind = Kind::kNull;
   std::string text;
   bool quoted = false;
+  bool str_tagged = false;  ///< tagged `!!str` (also `quoted`), for describe_node
   std::vector<YamlNode> items;
   std::vector<YamlEntry> entries;
   Origin origin;
@@ -85,15 +88,24 @@ class ErrorSite {
   std::vector<std::string> overrides_;
 };
 
+/// What one YAML document (a scene file, an override's value) may expand to. yaml-cpp shares an
+/// anchored node among its aliases, so a few lines can stand for a tree too large to build (nine
+/// levels of ten aliases are 10^9 nodes) or an infinite one (an alias inside its own anchor); the
+/// document's shape is checked against these before its tree is built (docs/scenes.md, "Limits").
+inline constexpr int kMaxYamlDepth = 64;                     ///< sequences and mappings nested
+inline constexpr std::int64_t kMaxYamlNodes = 1'000'000;     ///< nodes (keys included), expanded
+inline constexpr std::int64_t kMaxYamlAliasNodes = 100'000;  ///< of those, copied by aliases
+
 /// Parses one YAML document into a tree (an empty document gives a null node). Throws SimError
-/// for a syntax error (at yaml-cpp's mark), a duplicate key, a key that is not a scalar, or
-/// more than one document.
+/// for a syntax error (at yaml-cpp's mark), an alias inside its own anchor, a document beyond
+/// the limits above, a duplicate key, a key that is not a scalar, or more than one document.
 YamlNode parse_yaml_tree(const std::string& text, const std::string& source_name);
 
 /// Applies override `override_index` of `site` ("key.path=value") to `root`: the value is parsed as
 /// YAML and replaces or creates the node at the key path; a sequence element is addressed by its
 /// index or by the value of its `name` key. Throws SimError (file "--set") for a malformed
-/// override, a path through a scalar, an index out of range or an unknown element name.
+/// override (a value that is not YAML or beyond the limits above), a path through a scalar, an
+/// index out of range or an unknown element name.
 void apply_override(YamlNode& root, const ErrorSite& site, int override_index);
 
 /// Parses a plain YAML number ("10", "-9.80665", "1e-6", "+2", ".5"); nullopt when `text` is

@@ -50,15 +50,8 @@ CameraRig::Eye find_eye(const RobotModel& model, const std::string& sensor_name)
 }
 
 Ov7670TimingConfig timing_for(const RobotModel& model, const CameraRig::Eye& eye) {
-  const SensorMount& mount = model.sensors()[static_cast<std::size_t>(model.find_sensor(eye.name))];
-  Ov7670TimingConfig timing;
-  timing.frame_period_ticks = ClockDomain::from_frequency("frame", mount.frame_rate_hz).period();
-  // Another image size keeps the OV7670's blanking (144 pixels, 30 lines) around its image.
-  timing.active_pixels = mount.width_px;
-  timing.active_lines = mount.height_px;
-  timing.line_pixels = std::max(784, mount.width_px + 144);
-  timing.frame_lines = std::max(510, mount.height_px + 30);
-  return timing;
+  return camera_timing_config(
+      model.sensors()[static_cast<std::size_t>(model.find_sensor(eye.name))]);
 }
 
 SensorNoiseParameters noise_for(const CameraConfig& config) {
@@ -78,6 +71,18 @@ void copy_row(const cv::Mat& from, cv::Mat& to, int row) {
 }
 
 }  // namespace
+
+Ov7670TimingConfig camera_timing_config(const SensorMount& mount) {
+  Ov7670TimingConfig timing;
+  timing.frame_period_ticks = ClockDomain::from_frequency("frame", mount.frame_rate_hz).period();
+  // Another image size keeps the OV7670's blanking (144 pixels, 30 lines) around its image. The
+  // model loader refuses a camera whose frame this cannot time (robot_model_loader.cc).
+  timing.active_pixels = mount.width_px;
+  timing.active_lines = mount.height_px;
+  timing.line_pixels = std::max(784, mount.width_px + 144);
+  timing.frame_lines = std::max(510, mount.height_px + 30);
+  return timing;
+}
 
 CameraRig::CameraRig(Simulator& sim, std::string name, const PhysicsWorld& physics,
                      const RobotModel& model, VisualWorld& world, const CameraConfig& config,

@@ -60,6 +60,11 @@ struct CameraLine {
   std::array<std::span<const std::uint8_t>, 2> yuyv;
 };
 
+/// The OV7670 frame timing of a camera of the model: its image size inside the OV7670's blanking
+/// (at least the VGA line and frame), on a frame clock of its fps. The model loader accepts only
+/// cameras whose timing Ov7670Timing accepts (docs/model.md, "Limits").
+Ov7670TimingConfig camera_timing_config(const SensorMount& mount);
+
 class CameraRig : public Component {
  public:
   /// One eye: the URDF camera, the link it is on and its optical frame in that link.

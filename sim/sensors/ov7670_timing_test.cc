@@ -6,10 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "sim/core/error.h"
+#include "sim/model/robot_model.h"
+#include "sim/sensors/camera_rig.h"
 
 namespace bunnysim {
 namespace {
@@ -118,6 +123,58 @@ TEST(Ov7670Timing, BadConfigurationIsAnError) {
   EXPECT_THROW((void)t.row_offset_ticks(480), std::out_of_range);
   EXPECT_THROW((void)t.row_offset_ticks(-1), std::out_of_range);
   EXPECT_THROW((void)t.byte_cycle(0, 1280), std::out_of_range);
+}
+
+/// A one-link robot with a `width` x `height` camera at `fps`.
+std::string camera_urdf(int width, int height, double fps) {
+  char fps_text[32];
+  std::snprintf(fps_text, sizeof fps_text, "%.17g", fps);
+  return R"(<robot name="r"><link name="head"/>
+  <bunny:camera name="eye" link="head" width=")" +
+         std::to_string(width) + "\" height=\"" + std::to_string(height) +
+         "\" hfov_deg=\"60\" fps=\"" + fps_text + "\"/></robot>";
+}
+
+/// Whether the camera rig's timing takes a camera of this size and rate.
+bool rig_can_time(int width, int height, double fps) {
+  SensorMount mount;
+  mount.type = SensorMount::Type::kCamera;
+  mount.width_px = width;
+  mount.height_px = height;
+  mount.frame_rate_hz = fps;
+  try {
+    const Ov7670Timing timing(camera_timing_config(mount));
+    return true;
+  } catch (const SimError&) {
+    return false;
+  }
+}
+
+// The model loader checks cameras against its own copy of this timing (so that `check` refuses
+// what `run` would): both must agree on every size, right at the highest rate and beyond it.
+TEST(Ov7670Timing, ModelLoaderAcceptsExactlyTheCamerasTheRigCanTime) {
+  for (const auto& [width, height] :
+       {std::pair{2, 1}, std::pair{640, 480}, std::pair{642, 482}, std::pair{800, 600},
+        std::pair{1280, 960}, std::pair{2048, 2048}}) {
+    SensorMount mount;
+    mount.width_px = width;
+    mount.height_px = height;
+    mount.frame_rate_hz = 0.1;
+    const double max_fps =
+        static_cast<double>(kTicksPerSecond) /
+        static_cast<double>(Ov7670Timing(camera_timing_config(mount)).frame_lines_ticks());
+    for (const double fps : {0.01, 1.0, 30.0, 60.0, max_fps * (1 - 1e-9), max_fps * (1 + 1e-6)}) {
+      SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " at " +
+                   std::to_string(fps) + " fps");
+      bool loads = true;
+      try {
+        (void)RobotModel::parse(camera_urdf(width, height, fps), "inline.urdf", "/tmp");
+      } catch (const SimError&) {
+        loads = false;
+      }
+      EXPECT_EQ(loads, rig_can_time(width, height, fps));
+    }
+  }
 }
 
 }  // namespace
