@@ -1,6 +1,10 @@
 # Integration and regression tests: whole scenes and the `bunnysim` command line.
 bunnysim_add_test(stand_test SOURCES stand_test.cc LIBS bunnysim_scene bunnysim_record)
 
+# Any torque pattern a bus client sends, standing or lying, never makes physics diverge.
+bunnysim_add_test(servo_torque_patterns_test SOURCES servo_torque_patterns_test.cc
+                  LIBS bunnysim_scene bunnysim_record)
+
 # The robot walks on its servo models (scenes/walk.yaml, docs/gait.md "Walking on the servos").
 bunnysim_add_test(walk_test SOURCES walk_test.cc LIBS bunnysim_scene bunnysim_record)
 

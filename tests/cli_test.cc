@@ -468,15 +468,14 @@ TEST(CliTest, DivergenceEndsTheRunWithTheBodyNamedAndOutputsValid) {
 // client that opens PATH as a serial port (termios raw, 1 Mbps, like a Dynamixel program) and
 // pings ID 1. The run is paced to the wall clock, so it lasts its 3 s; then it ends by itself,
 // says that the scene's controller was not started, and removes its link. With no controller
-// and the torque off the robot falls limp, which at the default 1 ms quick-step can diverge
-// (docs/physics.md, "Known limitation"; seed 1 does at 1.23 s): a pty run therefore defaults
-// to the documented workaround, a 0.5 ms step, and this test relies on that default.
+// and the torque off the robot falls limp on the scene's own 1 ms step: quick-step hands the
+// violent steps of the fall to the exact solver (docs/physics.md, "Falls and impacts"), so the
+// run does not diverge (before that fallback, seed 1 did at 1.23 s).
 TEST(CliTest, DxlPtyRunAnswersAPingOnTheLinkAndRemovesItAtTheEnd) {
   using Clock = std::chrono::steady_clock;
   ScratchDir scratch("dxl_pty");
   const std::string link = scratch.sub("dxl");
   const auto is_link = [&] { return fs::is_symlink(fs::symlink_status(link)); };
-  // No --set physics.step_ms: a pty run defaults to 0.5 ms, so the limp start does not diverge.
   BackgroundRun run({"run", "scenes/stand.yaml", "--dxl-pty", link, "--duration", "3", "--progress",
                      "none", "--out", scratch.sub("run")});
 
@@ -528,7 +527,10 @@ TEST(CliTest, DxlPtyRunAnswersAPingOnTheLinkAndRemovesItAtTheEnd) {
       << result->err;
   EXPECT_NE(result->err.find("real-time mode"), std::string::npos) << result->err;
   EXPECT_FALSE(is_link()) << link << " was left behind";
-  EXPECT_EQ(read_json(scratch.sub("run") + "/summary.json")["status"], "complete");
+  const nlohmann::json summary = read_json(scratch.sub("run") + "/summary.json");
+  EXPECT_EQ(summary["status"], "complete");
+  EXPECT_EQ(summary["physics_step_s"], 0.001);
+  EXPECT_GT(summary["physics_exact_steps"].get<int>(), 0);  // the fall went through the fallback
 }
 
 // ---- Videos of a run (docs/outputs.md, "Videos") ----

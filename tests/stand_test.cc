@@ -50,8 +50,8 @@ TEST(StandTest, RobotStandsThirtySecondsOnItsServos) {
 }
 
 // With no controller the servos keep their power-on state, torque off: the robot collapses onto
-// its own limbs. On the exact solver it does so without diverging, for seed 7 too, which on
-// quick-step diverges at the impact (docs/physics.md, "Known limitations").
+// its own limbs. On the exact solver it does so without diverging, for seed 7 too, which on pure
+// quick-step diverges at the impact (docs/physics.md, "Falls and impacts").
 TEST(StandTest, LimpRobotCollapsesWithoutDivergingOnTheExactSolver) {
   auto built = build_scene(load_scene("scenes/stand.yaml", {"robot.controller=none", "duration_s=3",
                                                             "seed=7", "physics.solver=exact"}));
@@ -61,7 +61,7 @@ TEST(StandTest, LimpRobotCollapsesWithoutDivergingOnTheExactSolver) {
   EXPECT_TRUE(watch.fell());
 }
 
-// The documented workaround on quick-step: a 0.5 ms step carries seed 7 through the impact.
+// A 0.5 ms step on quick-step carries seed 7 through the impact too.
 TEST(StandTest, LimpRobotCollapsesWithoutDivergingOnQuickStepAtHalfAMillisecond) {
   auto built = build_scene(load_scene("scenes/stand.yaml", {"robot.controller=none", "duration_s=3",
                                                             "seed=7", "physics.step_ms=0.5"}));

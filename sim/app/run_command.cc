@@ -162,6 +162,7 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
   summary["wall_seconds"] = wall_s;
   summary["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   summary["physics_steps"] = physics.steps_taken();
+  summary["physics_exact_steps"] = physics.exact_steps();
   summary["physics_step_s"] = seconds_from_ticks(physics.step_period());
   summary["fell"] = recorder.fell();
   summary["fall_time_s"] = recorder.fell()
@@ -251,9 +252,6 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
 int run_command(const RunOptions& options) {
   // 1. Everything that can be wrong with the inputs is found before any output is written.
   std::vector<std::string> overrides;
-  // A pty client may leave the servos limp for a while, and a limp fall diverges at a 1 ms step
-  // (docs/physics.md): pty runs default to 0.5 ms, which real time affords. --set wins.
-  if (!options.dxl_pty_path.empty()) overrides.push_back("physics.step_ms=0.5");
   overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
   if (options.duration_s) overrides.push_back("duration_s=" + double_text(*options.duration_s));
   if (options.seed) overrides.push_back("seed=" + std::to_string(*options.seed));

@@ -28,6 +28,13 @@ struct PhysicsConfig {
   Solver solver = Solver::kQuickStep;
   int quickstep_iterations = 20;
   double quickstep_sor = 1.3;
+  /// Quick-step hands a step to the exact solver while any robot body turns faster than this
+  /// (rad/s): motion that no servo makes, only a fall or an impact, where quick-step's fixed
+  /// iterations do not converge on the light, servo-laden links and the robot can diverge
+  /// (docs/physics.md, "Falls and impacts"). 0: never. Ignored by the exact solver.
+  double exact_above_rad_s = 30.0;
+  /// How long the exact solver keeps the steps after the last one above exact_above_rad_s.
+  Tick exact_hold = 100 * kTicksPerMillisecond;
   Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
   double erp = 0.2;   ///< joint error reduction
   double cfm = 1e-6;  ///< joint constraint force mixing
@@ -63,8 +70,8 @@ struct ObjectConfig {
   // kPole: colour bands from bottom to top (each rgba), drawn on equal thirds of the height
   std::vector<Eigen::Vector4d> band_rgba;
   // Appearance only (the renderer; physics ignores these):
-  std::string texture_path;   ///< image on the faces (box, cylinder side); absolute, or empty
-  double texture_tile_m = 0;  ///< size of one repeat of the texture, m; 0: once per face
+  std::string texture_path;      ///< image on the faces (box, cylinder side); absolute, or empty
+  double texture_tile_m = 0;     ///< size of one repeat of the texture, m; 0: once per face
   std::string visual_mesh_path;  ///< a mesh file drawn instead of the primitive (object frame)
   Eigen::Vector3d visual_mesh_scale = Eigen::Vector3d::Ones();
   bool collides = true;  ///< false: drawn only, no collision geometry (static objects)

@@ -507,10 +507,11 @@ void PhysicsWorld::step() {
   s.contact_count = 0;
   dSpaceCollide(s.space, &context, &near_callback);
   dRandSetSeed(s.ode_random_seed);
-  if (config_.solver == PhysicsConfig::Solver::kQuickStep) {
+  if (config_.solver == PhysicsConfig::Solver::kQuickStep && !exact_wanted()) {
     dWorldQuickStep(s.world, dt_s);
   } else {
     dWorldStep(s.world, dt_s);
+    if (config_.solver == PhysicsConfig::Solver::kQuickStep) ++exact_steps_;
   }
   s.ode_random_seed = dRandGetSeed();
   dJointGroupEmpty(s.contact_group);
@@ -530,6 +531,23 @@ void PhysicsWorld::step() {
     applied_torque_Nm_[i] = out.torque_Nm + damping;
   }
   check_divergence();
+}
+
+bool PhysicsWorld::exact_wanted() {
+  if (!(config_.exact_above_rad_s > 0.0)) return false;
+  // The state at the start of the step: any robot body turning faster than the threshold starts
+  // (or extends) a stretch of exact steps.
+  const double limit_sq = config_.exact_above_rad_s * config_.exact_above_rad_s;
+  for (dBodyID body : ode_->group_body) {
+    if (body == nullptr) continue;
+    const dReal* w = dBodyGetAngularVel(body);
+    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > limit_sq) {
+      const std::int64_t hold_steps = (config_.exact_hold + config_.step - 1) / config_.step;
+      exact_until_step_ = steps_taken_ + 1 + hold_steps;
+      break;
+    }
+  }
+  return steps_taken_ < exact_until_step_;
 }
 
 void PhysicsWorld::place_kinematic_base(std::int64_t steps) {

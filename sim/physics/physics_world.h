@@ -50,8 +50,10 @@ class PhysicsWorld : public Component {
   /// velocity changes (start, stop), every other body of the robot gets the same change of
   /// velocity in that step, so the robot is set moving as one piece (docs/physics.md).
   void start();
-  /// Advances the world by one step now (what the periodic event does). Throws SimError naming
-  /// the body and the simulated time when the state diverges (NaN, inf, runaway velocity).
+  /// Advances the world by one step now (what the periodic event does), on the configured
+  /// solver; quick-step hands the step to the exact solver while the robot moves violently
+  /// (PhysicsConfig::exact_above_rad_s). Throws SimError naming the body and the simulated time
+  /// when the state diverges (NaN, inf, runaway velocity).
   void step();
 
   /// The actuator of movable joint `index` (RobotModel::movable_joints() order); not owned.
@@ -64,6 +66,8 @@ class PhysicsWorld : public Component {
   [[nodiscard]] const std::vector<ObjectConfig>& objects() const { return objects_; }
   [[nodiscard]] Tick step_period() const { return config_.step; }
   [[nodiscard]] std::int64_t steps_taken() const { return steps_taken_; }
+  /// Steps that quick-step handed to the exact solver (PhysicsConfig::exact_above_rad_s).
+  [[nodiscard]] std::int64_t exact_steps() const { return exact_steps_; }
 
   // Ground truth, at the last physics tick.
   [[nodiscard]] int movable_joint_count() const;
@@ -85,6 +89,8 @@ class PhysicsWorld : public Component {
 
  private:
   void check_divergence() const;
+  /// Whether quick-step should hand this step to the exact solver (exact_above_rad_s).
+  bool exact_wanted();
   /// Pose and velocity of the kinematic base at the end of `steps` steps (base motion only).
   void place_kinematic_base(std::int64_t steps);
 
@@ -97,6 +103,8 @@ class PhysicsWorld : public Component {
   std::vector<double> armature_kg_m2_;   // reflected inertia added to each joint's child body
   std::vector<double> applied_torque_Nm_;
   std::int64_t steps_taken_ = 0;
+  std::int64_t exact_steps_ = 0;
+  std::int64_t exact_until_step_ = 0;  // steps before this one run exact
   // The carried base (placement.base_motion): its motion and its body's starting pose.
   BaseMotion base_motion_;
   Eigen::Isometry3d X_WBaseBody0_ = Eigen::Isometry3d::Identity();

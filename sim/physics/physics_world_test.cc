@@ -151,6 +151,44 @@ TEST(PhysicsWorldTest, ReflectedInertiaLengthensThePendulumPeriod) {
   EXPECT_NEAR(measured_s, expected_s, 0.01 * expected_s);
 }
 
+// Quick-step hands a step to the exact solver while a robot body turns faster than
+// exact_above_rad_s (and for exact_hold after). A pendulum released at 1.5 rad swings through
+// the bottom at 6–7 rad/s (6.0 by energy conservation, d = 0.5 m; ODE's integration gains
+// energy on so wide a swing) and turns slowly elsewhere: a 10 rad/s threshold is never crossed, a
+// 5 rad/s one near the bottom of every pass, five in 4 s (period about 1.64 s).
+TEST(PhysicsWorldTest, QuickStepHandsFastStepsToTheExactSolver) {
+  const RobotModel model = parse(kPendulum);
+  const auto exact_steps_in_4s = [&model](double above_rad_s, Tick hold) {
+    Simulator sim(1);
+    PhysicsConfig config = no_ground();
+    config.exact_above_rad_s = above_rad_s;
+    config.exact_hold = hold;
+    RobotPlacement placement;
+    placement.base_z_given = true;
+    placement.joint_positions_rad = {1.5};
+    auto& world =
+        sim.add<PhysicsWorld>("physics", model, config, std::vector<ObjectConfig>{}, placement);
+    world.start();
+    double peak_rad_s = 0.0;
+    for (int i = 1; i <= 4000; ++i) {
+      sim.run_until(i * kTicksPerMillisecond);
+      peak_rad_s = std::max(peak_rad_s, std::abs(world.joint_state(0).velocity_rad_s));
+    }
+    EXPECT_GT(peak_rad_s, 5.5);
+    EXPECT_LT(peak_rad_s, 9.0);
+    return world.exact_steps();
+  };
+  EXPECT_EQ(exact_steps_in_4s(10.0, 0), 0);
+  const std::int64_t fast = exact_steps_in_4s(5.0, 0);
+  EXPECT_GT(fast, 0);
+  EXPECT_LT(fast, 4000 / 2);  // only near the bottom of each swing
+  // Held 50 ms after each fast step: more steps, at least 50 per pass.
+  const std::int64_t held = exact_steps_in_4s(5.0, 50 * kTicksPerMillisecond);
+  EXPECT_GT(held, fast);
+  EXPECT_GE(held, 5 * 50);
+  EXPECT_EQ(exact_steps_in_4s(0.0, 50 * kTicksPerMillisecond), 0);  // 0: never
+}
+
 // A constant torque τ against implicit damping b on inertia I: ω(t) = (τ/b)(1 − e^(−b t / I)).
 class ConstantTorqueDamper : public Actuator {
  public:

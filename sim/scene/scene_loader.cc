@@ -120,6 +120,8 @@ const Keys kPhysicsKeys = {"step_ms",
                            "solver",
                            "iterations",
                            "sor",
+                           "exact_above_rad_s",
+                           "exact_hold_s",
                            "gravity_m_s2",
                            "erp",
                            "cfm",
@@ -810,6 +812,10 @@ class Reader {
                {{"quick", Solver::kQuickStep}, {"exact", Solver::kExactStep}}, config.solver);
     opt_int(physics, "iterations", 1, 1000, config.quickstep_iterations);
     opt_number(physics, "sor", left_open(0, 2), config.quickstep_sor);
+    opt_number(physics, "exact_above_rad_s", closed(0, 1e6), config.exact_above_rad_s);
+    if (const YamlNode* node = physics.get("exact_hold_s")) {
+      config.exact_hold = ticks_from_seconds(number(*node, "physics.exact_hold_s", closed(0, 10)));
+    }
     opt_vector3(physics, "gravity_m_s2", closed(-1000, 1000), config.gravity_m_s2);
     opt_number(physics, "erp", closed(0, 1), config.erp);
     opt_number(physics, "cfm", closed(0, 1), config.cfm);

@@ -143,6 +143,8 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(ya.solver, yb.solver);
   EXPECT_EQ(ya.quickstep_iterations, yb.quickstep_iterations);
   EXPECT_EQ(ya.quickstep_sor, yb.quickstep_sor);
+  EXPECT_EQ(ya.exact_above_rad_s, yb.exact_above_rad_s);
+  EXPECT_EQ(ya.exact_hold, yb.exact_hold);
   EXPECT_EQ(ya.gravity_m_s2, yb.gravity_m_s2);
   EXPECT_EQ(ya.erp, yb.erp);
   EXPECT_EQ(ya.cfm, yb.cfm);
@@ -282,6 +284,9 @@ TEST(SceneDefaults, OnlyTheModelGivesEveryDocumentedDefault) {
   EXPECT_EQ(scene.physics.solver, PhysicsConfig::Solver::kQuickStep);
   EXPECT_EQ(scene.physics.quickstep_iterations, 20);
   EXPECT_EQ(scene.physics.quickstep_sor, 1.3);
+  // Five times the AX-12+'s no-load speed (docs/physics.md, "Falls and impacts").
+  EXPECT_EQ(scene.physics.exact_above_rad_s, 30.0);
+  EXPECT_EQ(scene.physics.exact_hold, 100 * kTicksPerMillisecond);
   EXPECT_EQ(scene.physics.gravity_m_s2, Eigen::Vector3d(0, 0, -9.80665));  // standard gravity
   EXPECT_EQ(scene.physics.erp, 0.2);
   EXPECT_EQ(scene.physics.cfm, 1e-6);
@@ -459,6 +464,8 @@ TEST(SceneRoundTrip, FullExampleReadsBackEqual) {
   EXPECT_EQ(scene.seed, 18446744073709551615ULL);
   EXPECT_EQ(scene.duration, 12'345'000'000'000);
   EXPECT_EQ(scene.physics.solver, PhysicsConfig::Solver::kExactStep);
+  EXPECT_EQ(scene.physics.exact_above_rad_s, 45.0);
+  EXPECT_EQ(scene.physics.exact_hold, 250 * kTicksPerMillisecond);
   EXPECT_EQ(scene.objects.size(), 5U);
   EXPECT_EQ(scene.robot.joint_positions_rad.size(), 5U);
   EXPECT_FALSE(scene.record.trajectories);

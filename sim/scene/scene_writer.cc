@@ -263,6 +263,8 @@ std::string resolved_scene_yaml(const Scene& scene) {
              (physics.solver == PhysicsConfig::Solver::kExactStep ? "exact" : "quick"));
   put(2, "iterations: " + std::to_string(physics.quickstep_iterations));
   put(2, "sor: " + format_number(physics.quickstep_sor));
+  put(2, "exact_above_rad_s: " + format_number(physics.exact_above_rad_s));
+  put(2, "exact_hold_s: " + seconds(physics.exact_hold));
   put(2, "gravity_m_s2: " + sequence(physics.gravity_m_s2));
   put(2, "erp: " + format_number(physics.erp));
   put(2, "cfm: " + format_number(physics.cfm));

@@ -19,6 +19,8 @@ physics:
   solver: exact
   iterations: 50
   sor: 1.1
+  exact_above_rad_s: 45
+  exact_hold_s: 0.25
   gravity_m_s2: [0.1, -0.2, -1.62]
   erp: 0.3
   cfm: 2e-6
