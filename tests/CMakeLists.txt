@@ -17,6 +17,11 @@ bunnysim_add_test(cli_test SOURCES cli_test.cc cli_runner.cc LIBS bunnysim_recor
 target_compile_definitions(cli_test PRIVATE BUNNYSIM_EXECUTABLE="$<TARGET_FILE:bunnysim>")
 add_dependencies(cli_test bunnysim)
 
+# Signals at start-up and SIGKILL mid-run: what the run folder holds afterwards.
+bunnysim_add_test(run_faults_test SOURCES run_faults_test.cc cli_runner.cc LIBS bunnysim_record)
+target_compile_definitions(run_faults_test PRIVATE BUNNYSIM_EXECUTABLE="$<TARGET_FILE:bunnysim>")
+add_dependencies(run_faults_test bunnysim)
+
 # The robot model: urdfdom's own checker accepts it, and the committed URDF, meshes and the tables
 # in docs/model.md are what models/generate_bunny.py produces (it also re-checks mass, height,
 # inertias and clearances).

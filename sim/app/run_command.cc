@@ -250,6 +250,16 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
 }  // namespace
 
 int run_command(const RunOptions& options) {
+  // Ctrl-C and SIGTERM are caught from the start: one that arrives while the scene loads ends
+  // the command before anything is written; one that arrives after the run folder exists ends
+  // the run at its first event with the folder finalised as interrupted.
+  const std::atomic<bool>& stop_requested = install_stop_signal_handlers();
+  const auto interrupted_before_start = [] {
+    const int signal_number = stop_signal();
+    std::cerr << "bunnysim: interrupted before the run started; nothing was written\n";
+    return 128 + (signal_number != 0 ? signal_number : SIGINT);
+  };
+
   // 1. Everything that can be wrong with the inputs is found before any output is written.
   std::vector<std::string> overrides;
   overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
@@ -287,6 +297,8 @@ int run_command(const RunOptions& options) {
       return kExitError;
     }
   }
+
+  if (stop_requested.load()) return interrupted_before_start();
 
   // 2. The run folder: manifest first (status "running"), then the resolved scene.
   const fs::path dir =
@@ -333,7 +345,7 @@ int run_command(const RunOptions& options) {
       pacer = std::make_unique<RealtimePacer>(sim.now());
       std::cerr << "bunnysim: real-time mode: simulated time is paced to the wall clock\n";
     }
-    sim.set_external_stop_flag(&install_stop_signal_handlers());
+    sim.set_external_stop_flag(&stop_requested);
     ProgressReporter progress(options.progress, scene.duration);
     // Real time: 1 ms slices, so a client on the pty sees at most 1 ms of added latency.
     const Tick slice = pacer ? kTicksPerMillisecond : 10 * kTicksPerMillisecond;
