@@ -1,5 +1,6 @@
 // What a run leaves behind when it is stopped from outside: SIGINT or SIGTERM at any moment from
-// the start (docs/cli.md, "Ctrl-C"), and SIGKILL, which nothing can catch.
+// the start (docs/cli.md, "Ctrl-C"), and SIGKILL, which nothing can catch; and what a run paced
+// to the wall clock reports when the machine cannot keep up.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -149,6 +150,46 @@ TEST(RunFaultsTest, SigkillLeavesARunningManifestAndParsableCsvLines) {
     SCOPED_TRACE(csv);
     expect_whole_csv_lines(read_file(out + "/" + csv), csv);
   }
+}
+
+// A run paced to the wall clock that cannot keep up says so, with its real-time factor, and
+// summary.json tells for how long a Dynamixel client would have timed out (docs/dynamixel.md,
+// "A run slower than real time"). Exact solver at 0.25 ms steps: about 4000 × 0.6 ms of host
+// time per simulated second, well below real time on any machine of this kind; without it the
+// same scene keeps up.
+TEST(RunFaultsTest, APacedRunThatLagsSaysByHowMuch) {
+  ScratchDir scratch("lag");
+  const std::string slow = scratch.sub("slow");
+  const CommandResult lagging =
+      testing::run_bunnysim({"run", "scenes/stand.yaml", "--duration", "1.5", "--realtime", "--set",
+                             "physics.solver=exact", "--set", "physics.step_ms=0.25", "--out", slow,
+                             "--progress", "none"});
+  ASSERT_EQ(lagging.exit_code, 0) << lagging.err;
+  EXPECT_NE(lagging.err.find("runs behind real time"), std::string::npos) << lagging.err;
+  EXPECT_NE(lagging.err.find("x real time so far"), std::string::npos) << lagging.err;
+  EXPECT_NE(lagging.err.find("ms behind the wall clock"), std::string::npos) << lagging.err;
+  const nlohmann::json slow_summary = nlohmann::json::parse(read_file(slow + "/summary.json"));
+  EXPECT_GT(slow_summary["realtime"]["max_behind_ms"].get<double>(), 250.0);
+  EXPECT_GT(slow_summary["realtime"]["behind_beyond_client_timeout_s"].get<double>(), 0.5);
+  EXPECT_EQ(slow_summary["realtime"]["client_timeout_ms"], 34);
+
+  const std::string fast = scratch.sub("fast");
+  const CommandResult keeping_up =
+      testing::run_bunnysim({"run", "scenes/stand.yaml", "--duration", "1", "--realtime", "--out",
+                             fast, "--progress", "none"});
+  ASSERT_EQ(keeping_up.exit_code, 0) << keeping_up.err;
+  EXPECT_EQ(keeping_up.err.find("runs behind real time"), std::string::npos) << keeping_up.err;
+  const nlohmann::json fast_summary = nlohmann::json::parse(read_file(fast + "/summary.json"));
+  // A lower bound of the machine's hiccups, not a speed figure: a paced run that keeps up is
+  // within a client's timeout nearly all of the time.
+  EXPECT_LT(fast_summary["realtime"]["behind_beyond_client_timeout_s"].get<double>(), 0.1);
+  // An unpaced run has no realtime record.
+  const std::string unpaced = scratch.sub("unpaced");
+  ASSERT_EQ(testing::run_bunnysim({"run", "scenes/stand.yaml", "--duration", "0.1", "--out",
+                                   unpaced, "--progress", "none"})
+                .exit_code,
+            0);
+  EXPECT_TRUE(nlohmann::json::parse(read_file(unpaced + "/summary.json"))["realtime"].is_null());
 }
 
 }  // namespace

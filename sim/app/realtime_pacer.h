@@ -26,6 +26,12 @@ class RealtimePacer {
  public:
   using Clock = std::chrono::steady_clock;
 
+  /// How far behind a run must be for a Dynamixel client to notice: 34 ms, the timeout ROBOTIS'
+  /// DynamixelSDK (protocol 1.0) allows a short status packet at 1 Mbps with its 16 ms latency
+  /// timer (2 × 16 ms + 2 ms). A client that waited that long gives up, and then reads the late
+  /// reply as the answer to its next request (docs/dynamixel.md, "Real time").
+  static constexpr std::chrono::milliseconds kClientTimeout{34};
+
   /// Starts pacing now: simulated time `sim_start` (usually the simulator's now()) is matched to
   /// this wall-clock instant.
   explicit RealtimePacer(Tick sim_start = 0);
@@ -44,6 +50,14 @@ class RealtimePacer {
   /// had).
   [[nodiscard]] std::chrono::nanoseconds slept() const { return slept_; }
 
+  /// Simulated time spent more than kClientTimeout behind the wall clock: each slice (the
+  /// simulated time between two wait_until_sim_time() calls) counts when the run was that far
+  /// behind at its end.
+  [[nodiscard]] Tick time_beyond_client_timeout() const { return beyond_timeout_; }
+  /// Real-time factor so far: simulated time over wall time since the start (1 while paced and
+  /// keeping up, below 1 when behind).
+  [[nodiscard]] double real_time_factor(Tick now) const;
+
   /// The wall-clock instant simulated time `t` is due at.
   [[nodiscard]] Clock::time_point due(Tick t) const;
 
@@ -53,6 +67,8 @@ class RealtimePacer {
   std::chrono::nanoseconds behind_{0};
   std::chrono::nanoseconds max_behind_{0};
   std::chrono::nanoseconds slept_{0};
+  Tick last_wait_;           // simulated time of the last wait_until_sim_time() call
+  Tick beyond_timeout_ = 0;  // see time_beyond_client_timeout()
 };
 
 }  // namespace bunnysim

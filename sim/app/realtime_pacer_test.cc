@@ -73,5 +73,23 @@ TEST(RealtimePacerTest, ReportsHowFarBehindARunIs) {
   EXPECT_GE(pacer.max_behind(), worst);
 }
 
+// The simulated time a Dynamixel client would have seen as timeouts: slices that ended more than
+// 34 ms behind the wall clock. Lower bounds only (the machine may be slower still).
+TEST(RealtimePacerTest, CountsTheTimeSpentBeyondAClientsTimeout) {
+  RealtimePacer pacer;
+  // Keeping up: 5 slices of 1 ms, each waited for.
+  for (int k = 1; k <= 5; ++k)
+    pacer.wait_until_sim_time(k * kTicksPerMillisecond);
+  EXPECT_EQ(pacer.time_beyond_client_timeout(), 0);
+  // A stall of 60 ms, then 3 slices of 1 ms that end more than 34 ms behind (about 59, 58, 57
+  // ms: each returns at once, so the stall is not made up by the next 3 ms).
+  std::this_thread::sleep_for(milliseconds(60));
+  for (int k = 6; k <= 8; ++k)
+    pacer.wait_until_sim_time(k * kTicksPerMillisecond);
+  EXPECT_EQ(pacer.time_beyond_client_timeout(), 3 * kTicksPerMillisecond);
+  EXPECT_GE(pacer.max_behind(), milliseconds(54));
+  EXPECT_LT(pacer.real_time_factor(8 * kTicksPerMillisecond), 0.2);  // 8 ms in at least 65 ms
+}
+
 }  // namespace
 }  // namespace bunnysim

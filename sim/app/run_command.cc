@@ -149,8 +149,8 @@ class RunVideos {
 };
 
 nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRecorder& recorder,
-                                    const RunVideos* videos, RunStatus status,
-                                    const std::string& error, double wall_s) {
+                                    const RunVideos* videos, const RealtimePacer* pacer,
+                                    RunStatus status, const std::string& error, double wall_s) {
   const PhysicsWorld& physics = *built.physics;
   const double sim_s = seconds_from_ticks(built.sim->now());
   nlohmann::ordered_json summary;
@@ -161,6 +161,19 @@ nlohmann::ordered_json summary_json(const BuiltScene& built, const TrajectoryRec
   summary["sim_seconds"] = sim_s;
   summary["wall_seconds"] = wall_s;
   summary["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  // A paced run (--realtime, --dxl-pty): how far it fell behind the wall clock, and for how
+  // long beyond what a Dynamixel client waits for a reply (docs/dynamixel.md, "Real time").
+  if (pacer != nullptr) {
+    nlohmann::ordered_json realtime;
+    realtime["max_behind_ms"] =
+        std::chrono::duration<double, std::milli>(pacer->max_behind()).count();
+    realtime["behind_beyond_client_timeout_s"] =
+        seconds_from_ticks(pacer->time_beyond_client_timeout());
+    realtime["client_timeout_ms"] = RealtimePacer::kClientTimeout.count();
+    summary["realtime"] = std::move(realtime);
+  } else {
+    summary["realtime"] = nullptr;
+  }
   summary["physics_steps"] = physics.steps_taken();
   summary["physics_exact_steps"] = physics.exact_steps();
   summary["physics_step_s"] = seconds_from_ticks(physics.step_period());
@@ -333,6 +346,7 @@ int run_command(const RunOptions& options) {
   std::unique_ptr<FpgaRunOutputs> fpga_outputs;
   std::unique_ptr<GazeRunOutputs> gaze_outputs;
   std::unique_ptr<VergenceRunOutputs> vergence_outputs;
+  std::unique_ptr<RealtimePacer> pacer;
   const auto wall_start = std::chrono::steady_clock::now();
   try {
     recorder = &sim.add<TrajectoryRecorder>("recorder", *built->physics, &*folder, rates);
@@ -340,7 +354,6 @@ int run_command(const RunOptions& options) {
     fpga_outputs = std::make_unique<FpgaRunOutputs>(*built, *folder);
     gaze_outputs = std::make_unique<GazeRunOutputs>(*built);
     vergence_outputs = std::make_unique<VergenceRunOutputs>(*built);
-    std::unique_ptr<RealtimePacer> pacer;
     if (pty || options.realtime) {
       pacer = std::make_unique<RealtimePacer>(sim.now());
       std::cerr << "bunnysim: real-time mode: simulated time is paced to the wall clock\n";
@@ -362,10 +375,19 @@ int run_command(const RunOptions& options) {
         pacer->wait_until_sim_time(sim.now());
         // Warn once when the run cannot keep up (lasting lag, not a start-up spike).
         if (!lag_reported && pacer->behind() > std::chrono::milliseconds(250)) {
+          char factor[32];
+          std::snprintf(factor, sizeof factor, "%.2f", pacer->real_time_factor(sim.now()));
           std::cerr
               << "\nbunnysim: warning: the simulation runs behind real time ("
               << std::chrono::duration_cast<std::chrono::milliseconds>(pacer->behind()).count()
-              << " ms at t=" << format_seconds(sim.now()) << " s); this machine is too slow\n";
+              << " ms behind at t=" << format_seconds(sim.now()) << " s, " << factor
+              << "x real time so far); this machine is too slow for this scene in real time";
+          if (pty) {
+            std::cerr << ": a Dynamixel client will see late replies, and time out where it "
+                         "waits less than the lag (summary.json counts it: "
+                         "realtime.behind_beyond_client_timeout_s)";
+          }
+          std::cerr << "\n";
           lag_reported = true;
         }
       }
@@ -376,6 +398,14 @@ int run_command(const RunOptions& options) {
       progress.update(sim.now());
     }
     progress.finish(sim.now());
+    if (pacer && pacer->time_beyond_client_timeout() > 0) {
+      std::cerr
+          << "bunnysim: warning: " << format_seconds(pacer->time_beyond_client_timeout())
+          << " s of the run went more than " << RealtimePacer::kClientTimeout.count()
+          << " ms behind the wall clock (at most "
+          << std::chrono::duration_cast<std::chrono::milliseconds>(pacer->max_behind()).count()
+          << " ms)" << (pty ? ": a Dynamixel client timed out on replies then" : "") << "\n";
+    }
   } catch (const SimError& error) {
     status = RunStatus::kFailed;
     error_message = error.what();
@@ -400,8 +430,8 @@ int run_command(const RunOptions& options) {
     if (recorder != nullptr && gaze_outputs) gaze_outputs->write(*folder, *recorder);
     if (recorder != nullptr && vergence_outputs) vergence_outputs->write(*folder);
     if (recorder != nullptr) {
-      folder->write_json("summary.json", summary_json(*built, *recorder, videos.get(), status,
-                                                      error_message, wall_s));
+      folder->write_json("summary.json", summary_json(*built, *recorder, videos.get(), pacer.get(),
+                                                      status, error_message, wall_s));
     }
     folder->finalize(status, error_message);
   } catch (const SimError& error) {
