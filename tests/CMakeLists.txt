@@ -17,6 +17,13 @@ bunnysim_add_test(cli_test SOURCES cli_test.cc cli_runner.cc LIBS bunnysim_recor
 target_compile_definitions(cli_test PRIVATE BUNNYSIM_EXECUTABLE="$<TARGET_FILE:bunnysim>")
 add_dependencies(cli_test bunnysim)
 
+# Every scene in scenes/: one seed gives the same bytes twice, another seed another run.
+bunnysim_add_test(scene_determinism_test SOURCES scene_determinism_test.cc cli_runner.cc
+                  LIBS bunnysim_record)
+target_compile_definitions(scene_determinism_test
+                           PRIVATE BUNNYSIM_EXECUTABLE="$<TARGET_FILE:bunnysim>")
+add_dependencies(scene_determinism_test bunnysim)
+
 # Signals at start-up and SIGKILL mid-run: what the run folder holds afterwards.
 bunnysim_add_test(run_faults_test SOURCES run_faults_test.cc cli_runner.cc LIBS bunnysim_record)
 target_compile_definitions(run_faults_test PRIVATE BUNNYSIM_EXECUTABLE="$<TARGET_FILE:bunnysim>")
