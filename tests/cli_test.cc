@@ -457,6 +457,10 @@ TEST(CliTest, DivergenceEndsTheRunWithTheBodyNamedAndOutputsValid) {
   EXPECT_NE(run.err.find("diverged"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("body '"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("at t=0.0"), std::string::npos) << run.err;
+  // The likely cause, with the key to change: 200 m/s² is 20.39x standard gravity.
+  EXPECT_NE(run.err.find("likely cause: physics.gravity_m_s2 is 20.39x standard gravity"),
+            std::string::npos)
+      << run.err;
   EXPECT_EQ(read_json(out + "/manifest.json")["status"], "failed");
   const nlohmann::json summary = read_json(out + "/summary.json");
   EXPECT_EQ(summary["status"], "failed");

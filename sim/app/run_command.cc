@@ -23,6 +23,7 @@
 #include "sim/record/run_folder.h"
 #include "sim/record/trajectory_recorder.h"
 #include "sim/record/video_writer.h"
+#include "sim/scene/divergence_hint.h"
 #include "sim/scene/scene_builder.h"
 #include "sim/scene/scene_loader.h"
 
@@ -409,6 +410,10 @@ int run_command(const RunOptions& options) {
   } catch (const SimError& error) {
     status = RunStatus::kFailed;
     error_message = error.what();
+    // A divergence names the body; the scene says what most likely made it diverge.
+    if (error_message.find("physics diverged") != std::string::npos) {
+      error_message += "; " + divergence_hint(scene);
+    }
   } catch (const std::exception& error) {
     status = RunStatus::kFailed;
     error_message = std::string("internal error: ") + error.what();

@@ -1,5 +1,6 @@
 # sim/scene: the scene file format (docs/scenes.md), its loader and writer; one source a line.
 add_library(bunnysim_scene
+  divergence_hint.cc
   scene_builder.cc
   scene_loader.cc
   scene_writer.cc

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sim/core/error.h"
+#include "sim/scene/divergence_hint.h"
 #include "sim/scene/scene_builder.h"
 #include "sim/scene/yaml_tree.h"
 
@@ -2036,6 +2037,28 @@ TEST(SceneFootball, KeysDefaultsValuesRoundTripAndErrors) {
   EXPECT_NE(std::string(e.what()).find("needs robot.controller: walk and tracking.enabled"),
             std::string::npos)
       << e.what();
+}
+
+// What a divergence error adds: the scene values far from their defaults in the direction that
+// makes a step unstable, each named by its key; generic advice when none is.
+TEST(DivergenceHint, NamesTheSuspiciousKeysOrGivesGenericAdvice) {
+  const auto hint = [](std::vector<std::string> overrides) {
+    return divergence_hint(load_scene(kSourceDir + "/scenes/stand.yaml", overrides));
+  };
+  EXPECT_NE(hint({}).find("no scene value stands out; try --set physics.solver=exact"),
+            std::string::npos);
+  const std::string gravity = hint({"physics.gravity_m_s2=[0, 0, 200]"});
+  EXPECT_NE(gravity.find("physics.gravity_m_s2 is 20.39x standard gravity"), std::string::npos)
+      << gravity;
+  const std::string gains =
+      hint({"robot.actuation=pd", "robot.pd.kp_Nm_per_rad=600", "robot.pd.kd_Nm_s_per_rad=0.2"});
+  EXPECT_NE(gains.find("robot.pd.kp_Nm_per_rad is 600 (100x the default 6)"), std::string::npos)
+      << gains;
+  EXPECT_EQ(gains.find("kd_Nm_s_per_rad"), std::string::npos) << gains;  // 1.3x: not named
+  const std::string several = hint({"physics.step_ms=5", "physics.exact_above_rad_s=0"});
+  EXPECT_NE(several.find("physics.step_ms is 5"), std::string::npos) << several;
+  EXPECT_NE(several.find("physics.exact_above_rad_s is 0"), std::string::npos) << several;
+  EXPECT_NE(several.find("docs/physics.md"), std::string::npos) << several;
 }
 
 }  // namespace
