@@ -117,4 +117,16 @@ CommandResult run_bunnysim_and_signal(const std::vector<std::string>& args, int 
   return wait_for(pid, out, err);
 }
 
+ScratchDir::ScratchDir(const std::string& name)
+    : path_(std::filesystem::temp_directory_path() /
+            ("bunnysim_test_" + std::to_string(getpid()) + "_" + name)) {
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
 }  // namespace bunnysim::testing

@@ -3,6 +3,7 @@
 
 #include <sys/types.h>
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,5 +56,20 @@ class BackgroundRun {
 
 /// The whole content of a file ("" when it does not exist).
 std::string read_file(const std::string& path);
+
+/// A fresh, empty folder under the system's temporary folder, named after this process and
+/// `name`, removed with the object.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  /// A path inside the folder (not created).
+  [[nodiscard]] std::string sub(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace bunnysim::testing

@@ -30,22 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A fresh, empty scratch folder for one test, removed afterwards.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("bunnysim_cli_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() { fs::remove_all(path_); }
-  [[nodiscard]] std::string sub(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
 nlohmann::json read_json(const std::string& path) {
   return nlohmann::json::parse(read_file(path));
 }

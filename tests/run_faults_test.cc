@@ -23,21 +23,7 @@ namespace fs = std::filesystem;
 using testing::CommandResult;
 using testing::read_file;
 using testing::run_bunnysim_and_signal;
-
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("bunnysim_faults_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() { fs::remove_all(path_); }
-  [[nodiscard]] std::string sub(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using testing::ScratchDir;
 
 const std::vector<std::string> kCsvFiles = {"base.csv", "links.csv", "joint_positions.csv",
                                             "joint_velocities.csv", "joint_torques.csv"};
