@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <tuple>
 
@@ -99,6 +100,25 @@ TEST(BadUrdfTest, MissingFileIsNamed) {
 
 TEST(BadUrdfTest, DirectoryIsNotAUrdfFile) {
   EXPECT_THROW((void)RobotModel::load(kDataDir), SimError);
+}
+
+// A file far larger than any robot description is refused before it is read (a sparse file: it
+// takes no disk space).
+TEST(BadUrdfTest, AHugeFileIsRefusedBeforeItIsRead) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "bunnysim_huge_robot.urdf";
+  { std::ofstream(path).put('<'); }
+  std::filesystem::resize_file(path, std::uintmax_t{100} << 20);
+  try {
+    (void)RobotModel::load(path.string());
+    ADD_FAILURE() << "loaded a 100 MiB file";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.context().file, path.string());
+    EXPECT_NE(std::string(e.what()).find("the URDF file is 100 MiB (expected at most 64 MiB"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 // Problems only urdfdom sees: its messages are passed on, with the line of the element they name.

@@ -1176,6 +1176,16 @@ RobotModel RobotModel::load(const std::string& urdf_path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw SimError("cannot read the URDF file: not a regular file", context);
   }
+  // Far above any robot description (models/bunny.urdf is under 100 kB; meshes are separate
+  // files): a larger file is not a URDF, and reading it whole would only exhaust memory.
+  constexpr std::uintmax_t kMaxUrdfBytes = std::uintmax_t{64} << 20;
+  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+      !ec && bytes > kMaxUrdfBytes) {
+    throw SimError("the URDF file is " + std::to_string(bytes >> 20) +
+                       " MiB (expected at most 64 MiB: a robot description, its meshes in "
+                       "separate files)",
+                   context);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw SimError(std::string("cannot open the URDF file: ") + std::strerror(errno), context);

@@ -912,6 +912,23 @@ TEST(SceneYamlLimits, AliasBombsDeepNestingAndHugeDocumentsAreRefused) {
       << o.what();
 }
 
+// A tag the scene format does not know is refused where it stands, not read through: `!foo 5`
+// would otherwise be the number 5. YAML's core tags are understood (`!!int 5` is 5).
+TEST(SceneYamlLimits, UnknownTagsAreRefused) {
+  expect_at(error_of([] { parse("duration_s: !foo 5\nrobot: { model: m.urdf }\n"); }), 1, 13,
+            "duration_s: the tag '!foo' is not part of the scene format");
+  expect_at(error_of([] { parse("robot: !!set { model: m.urdf }\n"); }), 1, 8,
+            "robot: the tag '!!set' is not part of the scene format");
+  expect_at(error_of([] { parse("robot: { model: m.urdf }\nseed: !!binary AAAA\n"); }), 2, 7,
+            "seed: the tag '!!binary' is not part of the scene format");
+  EXPECT_NE(error_of([] { parse("robot: { model: m.urdf }\n", {"seed=!x 3"}); })
+                .message()
+                .find("the tag '!x' is not part of the scene format"),
+            std::string::npos);
+  EXPECT_EQ(parse("duration_s: !!int 5\nrobot: !!map { model: m.urdf }\n").duration,
+            5 * kTicksPerSecond);
+}
+
 // `!!str 5` is a string, as "5" is: refused where a number or a boolean is expected.
 TEST(SceneYamlLimits, StrTaggedScalarsAreStrings) {
   expect_at(error_of([] { parse("duration_s: !!str 5\nrobot: { model: m.urdf }\n"); }), 1, 13,

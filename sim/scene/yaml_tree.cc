@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include "sim/core/error.h"
@@ -79,6 +81,25 @@ Origin origin_of(const YAML::Mark& mark, const Origin& fallback) {
   return Origin::at(mark.line + 1, mark.column + 1);
 }
 
+/// Refuses a tag the scene format does not know (`!foo 5`, `!!binary ...`): yaml-cpp keeps any
+/// tag and the value's text, so `!foo 5` would otherwise read as the number 5. Untagged values
+/// carry "?" (plain) or "!" (quoted); `allowed` are the YAML core schema's tags for this kind.
+void check_tag(const YAML::Node& in, const Origin& origin, const std::string& path,
+               const ErrorSite& site, std::initializer_list<std::string_view> allowed) {
+  const std::string& tag = in.Tag();
+  if (tag.empty() || tag == "?" || tag == "!") return;
+  for (const std::string_view known : allowed) {
+    if (tag == known) return;
+  }
+  std::string short_tag = tag;
+  constexpr std::string_view kCore = "tag:yaml.org,2002:";
+  if (short_tag.rfind(kCore, 0) == 0) short_tag = "!!" + short_tag.substr(kCore.size());
+  site.fail(origin, (path.empty() ? std::string("(top level)") : path) + ": the tag '" + short_tag +
+                        "' is not part of the scene format (expected a value without a tag; of "
+                        "YAML's own tags only !!str, !!int, !!float, !!bool, !!null, !!seq and "
+                        "!!map are understood)");
+}
+
 /// Copies a yaml-cpp node into our tree. `override_index` >= 0 marks every node as coming from
 /// that override (their marks are positions in the override's value, not in the file). The
 /// recursion follows aliases, so the document's shape must have passed check_shape().
@@ -95,6 +116,9 @@ YamlNode convert(const YAML::Node& in, const Origin& fallback, const std::string
       out.origin = override_index >= 0 ? out.origin : fallback;
       break;
     case YAML::NodeType::Scalar:
+      check_tag(in, out.origin, path, site,
+                {"tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
+                 "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null"});
       out.kind = YamlNode::Kind::kScalar;
       out.text = in.Scalar();
       // yaml-cpp tags a quoted scalar "!"; `!!str 5` is a string written as explicitly.
@@ -102,6 +126,7 @@ YamlNode convert(const YAML::Node& in, const Origin& fallback, const std::string
       out.quoted = in.Tag() == "!" || out.str_tagged;
       break;
     case YAML::NodeType::Sequence: {
+      check_tag(in, out.origin, path, site, {"tag:yaml.org,2002:seq"});
       out.kind = YamlNode::Kind::kSequence;
       std::size_t index = 0;
       for (const YAML::Node& item : in) {
@@ -112,6 +137,7 @@ YamlNode convert(const YAML::Node& in, const Origin& fallback, const std::string
       break;
     }
     case YAML::NodeType::Map: {
+      check_tag(in, out.origin, path, site, {"tag:yaml.org,2002:map"});
       out.kind = YamlNode::Kind::kMap;
       for (const auto& pair : in) {
         // Copies: yaml-cpp's iterator proxies are temporaries.
