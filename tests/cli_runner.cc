@@ -103,6 +103,10 @@ std::optional<CommandResult> BackgroundRun::wait(int timeout_ms) {
   return result;
 }
 
+void BackgroundRun::send_signal(int signal_number) {
+  if (!reaped_) kill(pid_, signal_number);
+}
+
 std::string BackgroundRun::err_so_far() const {
   return read_file(err_path_);
 }

@@ -40,6 +40,8 @@ class BackgroundRun {
 
   /// Whether it is still running (false once it has exited or been collected).
   [[nodiscard]] bool running();
+  /// Sends `signal_number` to it (nothing once it has been collected).
+  void send_signal(int signal_number);
   /// Waits up to `timeout_ms` for it to exit and returns what it printed; nullopt (still
   /// running) after the timeout.
   std::optional<CommandResult> wait(int timeout_ms);

@@ -409,12 +409,23 @@ TEST(CliTest, SetOverridesAreAppliedAndRecorded) {
   EXPECT_FALSE(fs::exists(scratch.sub("typo")));
 }
 
+// Ctrl-C once the run is under way (its manifest written: a fixed delay would, on a slow or
+// sanitized build, arrive while the scene loads, which tests/run_faults_test.cc covers).
 TEST(CliTest, CtrlCEndsTheRunCleanly) {
   ScratchDir scratch("sigint");
   const std::string out = scratch.sub("long");
-  const CommandResult run = run_bunnysim_and_signal(
-      {"run", "scenes/stand.yaml", "--duration", "100000", "--out", out, "--progress", "none"},
-      SIGINT, 1500);
+  BackgroundRun background(
+      {"run", "scenes/stand.yaml", "--duration", "100000", "--out", out, "--progress", "none"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (read_file(out + "/manifest.json").empty() && background.running() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // some steps into the run
+  background.send_signal(SIGINT);
+  const std::optional<CommandResult> finished = background.wait(120000);
+  ASSERT_TRUE(finished.has_value()) << "still running after SIGINT";
+  const CommandResult& run = *finished;
   EXPECT_EQ(run.exit_code, 130) << run.err;
   EXPECT_NE(run.err.find("interrupted"), std::string::npos) << run.err;
   const nlohmann::json manifest = read_json(out + "/manifest.json");
